@@ -1,0 +1,72 @@
+# One-command set-up and the two entry points of the project:
+#   make run    the main job (ROS 2 co-simulation at the default operating point)
+#   make test   the whole test suite
+# Both create or refresh the virtual environment in $(VENV) idempotently: each
+# step below is a stamp file that is rebuilt only when its inputs change.
+
+VENV    ?= .venv
+PYTHON  ?= python3
+PY      := $(VENV)/bin/python
+PIP     := $(VENV)/bin/pip
+STAMPS  := $(VENV)/.stamps
+BUILD   := build/tribo_interfaces
+PKGS    := tribo_bearing_node excitation_node shaft_dynamics_node tribosim
+PKG_META := $(foreach p,$(PKGS),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/package.xml)
+MSG_SRC := msg_defs/CMakeLists.txt msg_defs/package.xml $(wildcard msg_defs/msg/*.msg msg_defs/srv/*.srv)
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+.PHONY: all setup run test bench sweep lint clean distclean
+
+all: setup
+
+setup: $(STAMPS)/interfaces $(STAMPS)/packages
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	mkdir -p $(STAMPS)
+
+# Pinned dependencies from the package index only (constraints.txt pins the tree).
+$(STAMPS)/deps: requirements.txt constraints.txt | $(PY)
+	$(PIP) install -q -r requirements.txt -c constraints.txt
+	@mkdir -p $(STAMPS) && touch $@
+
+# The wheels' exported rosidl CMake files carry the build machine's include paths.
+$(STAMPS)/cmake-fix: $(STAMPS)/deps scripts/fix_rosidl_cmake_paths.py
+	$(PY) scripts/fix_rosidl_cmake_paths.py $(VENV)
+	@touch $@
+
+# The interface package, generated with rosidl and installed into the venv prefix.
+# Rebuilt when a .msg/.srv changes, or when numpy/Python (the extension's ABI) change.
+$(STAMPS)/interfaces: $(STAMPS)/cmake-fix $(MSG_SRC)
+	mkdir -p $(BUILD)
+	cmake -S msg_defs -B $(BUILD) -DCMAKE_PREFIX_PATH=$(abspath $(VENV)) \
+	  -DCMAKE_INSTALL_PREFIX=$(abspath $(VENV)) -DPython3_EXECUTABLE=$(abspath $(PY)) \
+	  -DBUILD_TESTING=OFF -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 \
+	  || (cat $(BUILD).configure.log; exit 1)
+	cmake --build $(BUILD) -j 2 > $(BUILD).build.log 2>&1 || (tail -50 $(BUILD).build.log; exit 1)
+	cmake --install $(BUILD) > $(BUILD).install.log 2>&1 || (tail -50 $(BUILD).install.log; exit 1)
+	$(PY) -c "from tribo_interfaces.srv import ComputeBearingForces"
+	@touch $@
+
+# The four ament_python packages, editable, with their console scripts in $(VENV)/bin.
+$(STAMPS)/packages: $(STAMPS)/deps $(PKG_META)
+	$(PIP) install -q --no-deps --no-build-isolation $(foreach p,$(PKGS),-e src/$(p))
+	@touch $@
+
+run: setup
+	$(VENV)/bin/tribosim run --transport ros --config config/paper.yaml
+
+test: setup
+	$(PY) -m pytest
+
+bench: setup
+	for b in benchmarks/bench_*.py; do $(PY) $$b || exit 1; done
+
+lint: setup
+	$(VENV)/bin/ruff check src tests benchmarks scripts
+
+clean:
+	rm -rf build .pytest_cache
+
+distclean: clean
+	rm -rf $(VENV)

@@ -1,0 +1,22 @@
+# Race forces of the bearings for one co-simulation step.
+# Arrays are indexed by bearing, in the order of the request's kinematics.
+
+uint8 STATUS_OK=0               # every bearing evaluated, film iteration converged
+uint8 STATUS_BAD_INPUT=1        # request rejected (NaN, inf, negative speed, sizes...); no forces
+uint8 STATUS_NOT_CONVERGED=2    # forces returned, but a film iteration hit its cap
+
+std_msgs/Header header          # stamp = simulation time of the request
+uint64 step                     # step index echoed from the request
+uint8 status                    # one of STATUS_*
+string message                  # human-readable detail of the status ("" when OK)
+
+float64[] force_y               # race force on the shaft along y, N
+float64[] force_z               # race force on the shaft along z, N
+float64[] stiffness             # tangent stiffness K_b = -dF/d(y,z), 4 per bearing, row-major [Kyy Kyz Kzy Kzz], N/m
+float64[] damping               # tangent damping C_b = -dF/d(ydot,zdot), 4 per bearing, row-major, N s/m
+uint32[] film_iterations        # film-load iterations used (maximum over the rollers)
+bool[] film_converged           # film-load iteration converged for every roller
+float64[] min_film_thickness    # minimum central film thickness over the rollers, m
+float64[] max_contact_force     # maximum roller contact force, N
+
+RollerStates[] rollers          # per-roller detail, one per bearing when requested, else empty

@@ -1,0 +1,1 @@
+"""PMSM torque ripple and spur-gear mesh force excitation and its ROS 2 publisher node."""

@@ -1,0 +1,140 @@
+"""The bearing-force exchange, in plain Python: what a shaft integrator sends to a
+bearing model each step and what it gets back.
+
+Both transports use exactly these types: the in-process co-simulation calls a
+:class:`BearingForceProvider` directly, the ROS co-simulation converts them to and
+from ``tribo_interfaces/srv/ComputeBearingForces`` (float64 end to end, so the two
+give bit-identical results). Arrays are indexed by bearing (0 = input/motor side).
+Nothing here imports ROS.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Protocol
+
+import numpy as np
+
+#: Status codes, equal to ``tribo_interfaces/msg/BearingForces.STATUS_*``.
+STATUS_OK = 0
+STATUS_BAD_INPUT = 1
+STATUS_NOT_CONVERGED = 2
+
+
+@dataclass(frozen=True)
+class BearingKinematicsSample:
+    """Inner-race kinematics at the bearing seats for one step.
+
+    Attributes
+    ----------
+    step : int
+        Step index, 0-based.
+    time : float
+        Simulation time, s.
+    y, z : ndarray, shape (n,)
+        Inner-race centre displacement, m.
+    ydot, zdot : ndarray, shape (n,)
+        Inner-race centre velocity, m/s.
+    shaft_speed : ndarray, shape (n,)
+        Shaft (inner race) speed, rad/s.
+    shaft_angle : ndarray, shape (n,)
+        Shaft (inner race) rotation angle, rad.
+    """
+
+    step: int
+    time: float
+    y: np.ndarray
+    z: np.ndarray
+    ydot: np.ndarray
+    zdot: np.ndarray
+    shaft_speed: np.ndarray
+    shaft_angle: np.ndarray
+
+    @property
+    def n_bearings(self) -> int:
+        return int(np.asarray(self.y).shape[0])
+
+
+@dataclass(frozen=True)
+class RollerStatesSample:
+    """Per-roller state of one bearing (arrays of length Z).
+
+    Attributes
+    ----------
+    bearing_index : int
+    angle : ndarray
+        Roller azimuth theta_j from +z towards +y, rad.
+    contact_force : ndarray
+        Contact force Q_j, N.
+    film_thickness : ndarray
+        Central film thickness h_c,j, m.
+    deformation : ndarray
+        Contact deformation delta_j, m.
+    contact_stiffness : ndarray
+        K_c,j = dQ/d(delta), N/m.
+    film_stiffness : ndarray
+        K_EHL,j = dQ/dh_c, N/m.
+    lambda_ratio : ndarray
+        h_c,j / composite roughness, 1.
+    """
+
+    bearing_index: int
+    angle: np.ndarray
+    contact_force: np.ndarray
+    film_thickness: np.ndarray
+    deformation: np.ndarray
+    contact_stiffness: np.ndarray
+    film_stiffness: np.ndarray
+    lambda_ratio: np.ndarray
+
+
+@dataclass(frozen=True)
+class BearingForcesSample:
+    """Bearing model answer for one step.
+
+    Attributes
+    ----------
+    step : int
+        Step index echoed from the request.
+    status : int
+        One of STATUS_OK, STATUS_BAD_INPUT, STATUS_NOT_CONVERGED.
+    message : str
+        Detail of the status ("" when OK).
+    force : ndarray, shape (n, 2)
+        Race force on the shaft [F_y, F_z], N.
+    stiffness : ndarray, shape (n, 2, 2)
+        Tangent stiffness K_b = -dF/d(y, z), N/m.
+    damping : ndarray, shape (n, 2, 2)
+        Tangent damping C_b = -dF/d(ydot, zdot), N s/m.
+    film_iterations : ndarray of int, shape (n,)
+        Film-load iterations (maximum over rollers).
+    film_converged : ndarray of bool, shape (n,)
+    min_film_thickness : ndarray, shape (n,)
+        m.
+    max_contact_force : ndarray, shape (n,)
+        N.
+    rollers : list of RollerStatesSample or None
+        Per-roller detail when requested.
+    """
+
+    step: int
+    status: int
+    message: str
+    force: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    film_iterations: np.ndarray
+    film_converged: np.ndarray
+    min_film_thickness: np.ndarray
+    max_contact_force: np.ndarray
+    rollers: Optional[list[RollerStatesSample]] = None
+
+
+class BearingForceProvider(Protocol):
+    """Anything that turns seat kinematics into race forces and tangents.
+
+    Implemented in-process by the bearing model and over ROS by a service client.
+    """
+
+    def compute(self, kinematics: BearingKinematicsSample,
+                want_rollers: bool = False) -> BearingForcesSample:
+        ...

@@ -1,0 +1,28 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'tribosim'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'tests']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='tribosim developers',
+    maintainer_email='tribosim@example.org',
+    description='Orchestration of the tribodynamic co-simulation: configuration, in-process co-simulation, sweeps, MCAP recorder and bag tools, the tribosim command.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'tribosim = tribosim.cli:main',
+            'recorder = tribosim.recorder_node:main',
+        ],
+    },
+)

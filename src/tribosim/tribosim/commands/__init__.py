@@ -1,0 +1,2 @@
+"""Subcommands of ``tribosim``: one module each, exposing ``configure(parser)`` and
+``run(args) -> int``. Heavy imports stay inside ``run`` so ``tribosim --help`` is fast."""

@@ -1,0 +1,103 @@
+"""The shared configuration (``config/paper.yaml``): loading and validation.
+
+One YAML file holds every section; each physics package validates its own
+sections with its pydantic parameter models (``<package>.parameters``), so a
+ROS node that gets its parameters another way validates them identically.
+Errors name the field (as a dotted path), the value and what was expected.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+#: The preset of the study, shipped with the repository.
+DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "paper.yaml"
+
+#: Top-level sections a configuration file may have.
+SECTIONS = ("bearing", "solids", "lubricant", "film_solver", "shaft", "gear", "motor",
+            "simulation", "integrator")
+
+RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
+
+
+class SimulationParameters(BaseModel):
+    """Operating point and run control (section ``simulation``)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    speed: float = Field(gt=0.0, allow_inf_nan=False, description="shaft speed, rad/s")
+    model: Literal["dry", "lubricated"] = "lubricated"
+    time_step: float = Field(5.0e-6, gt=0.0, lt=1.0e-3, allow_inf_nan=False,
+                             description="integration time step, s")
+    duration: float = Field(0.2, gt=0.0, allow_inf_nan=False, description="simulated time, s")
+    roller_decimation: int = Field(10, ge=1, description="per-roller output every N steps")
+
+
+def format_validation_error(exc: ValidationError, section: str = "") -> str:
+    """One line per problem: ``section.field = value: expected ...``."""
+    lines = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in (section, *err["loc"]) if p != "")
+        value = err.get("input")
+        lines.append(f"{loc} = {value!r}: {err['msg']}")
+    return "; ".join(lines)
+
+
+def load_yaml(path: str | Path | None = None) -> dict[str, Any]:
+    """Read a configuration file into a dict and check its top-level sections.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file does not exist.
+    ValueError
+        If it is not a mapping or has an unknown section.
+    """
+    path = Path(path) if path is not None else DEFAULT_CONFIG
+    if not path.is_file():
+        raise FileNotFoundError(f"config file {str(path)!r} does not exist")
+    with path.open() as fh:
+        raw = yaml.safe_load(fh)
+    if not isinstance(raw, dict):
+        raise ValueError(f"config file {str(path)!r}: expected a mapping of sections, "
+                         f"got {type(raw).__name__}")
+    unknown = sorted(set(raw) - set(SECTIONS))
+    if unknown:
+        raise ValueError(f"config file {str(path)!r}: unknown section(s) {unknown}; "
+                         f"expected some of {list(SECTIONS)}")
+    return raw
+
+
+def parse_simulation(raw: dict[str, Any]) -> SimulationParameters:
+    """Validate the ``simulation`` section."""
+    try:
+        return SimulationParameters.model_validate(raw.get("simulation", {}))
+    except ValidationError as exc:
+        raise ValueError(format_validation_error(exc, "simulation")) from None
+
+
+@dataclass
+class Config:
+    """A loaded configuration: the raw sections and the validated simulation section.
+
+    The physics packages build their parameter objects from ``raw`` with their own
+    ``from_config`` constructors.
+    """
+
+    raw: dict[str, Any]
+    path: Path | None = None
+    simulation: SimulationParameters = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.simulation = parse_simulation(self.raw)
+
+
+def load_config(path: str | Path | None = None) -> Config:
+    """Load and validate a configuration file (default: the paper preset)."""
+    p = Path(path) if path is not None else DEFAULT_CONFIG
+    return Config(load_yaml(p), p)
