@@ -1,1 +1,4 @@
-"""Flexible Timoshenko finite-element shaft, modal analysis and implicit integrator; the co-simulation master node."""
+"""Flexible Timoshenko finite-element shaft, modal analysis and implicit integrator.
+
+``shaft_dynamics`` is the co-simulation master node (ROS 2 adapter).
+"""

@@ -1,1 +1,5 @@
-"""Orchestration of the tribodynamic co-simulation: configuration, in-process co-simulation, sweeps, MCAP recorder and bag tools, the tribosim command."""
+"""Orchestration of the tribodynamic co-simulation.
+
+Configuration, in-process co-simulation, sweeps, the MCAP recorder and bag tools, and
+the ``tribosim`` command.
+"""

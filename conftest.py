@@ -1,0 +1,7 @@
+"""Root pytest configuration: what the doctest collection must not import."""
+collect_ignore_glob = [
+    "src/*/setup.py",
+    "src/*/launch/*",
+    "build/*",
+    ".venv/*",
+]

@@ -1,0 +1,72 @@
+"""The workspace layout a colcon user relies on, and the linters (as tests)."""
+from __future__ import annotations
+
+import ast
+import importlib
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGES = {
+    "tribo_bearing_node": ["bearing_service"],
+    "shaft_dynamics_node": ["shaft_dynamics"],
+    "excitation_node": ["excitation"],
+    "tribosim": ["tribosim", "recorder"],
+}
+BIN = Path(sys.executable).parent
+
+
+@pytest.mark.parametrize("name", sorted(PACKAGES))
+def test_ament_python_package(name):
+    pkg = ROOT / "src" / name
+    root = ET.parse(pkg / "package.xml").getroot()
+    assert root.get("format") == "3"
+    assert root.findtext("name") == name
+    assert root.find("export/build_type").text == "ament_python"
+    assert (pkg / "resource" / name).is_file()
+    assert (pkg / name / "__init__.py").is_file()
+    cfg = (pkg / "setup.cfg").read_text()
+    assert f"script_dir=$base/lib/{name}" in cfg and f"install_scripts=$base/lib/{name}" in cfg
+    # console_scripts declared in setup.py point at importable main() functions
+    tree = ast.parse((pkg / "setup.py").read_text())
+    scripts = [n.value for n in ast.walk(tree)
+               if isinstance(n, ast.Constant) and isinstance(n.value, str) and " = " in n.value
+               and ":" in n.value]
+    assert sorted(s.split(" = ")[0] for s in scripts) == sorted(PACKAGES[name])
+    for s in scripts:
+        module, func = s.split(" = ")[1].split(":")
+        assert callable(getattr(importlib.import_module(module), func))
+
+
+def test_interface_package_is_rosidl():
+    root = ET.parse(ROOT / "msg_defs" / "package.xml").getroot()
+    assert root.get("format") == "3" and root.findtext("name") == "tribo_interfaces"
+    assert root.findtext("member_of_group") == "rosidl_interface_packages"
+    cmake = (ROOT / "msg_defs" / "CMakeLists.txt").read_text()
+    for f in sorted((ROOT / "msg_defs").glob("*/*.msg")) + sorted((ROOT / "msg_defs").glob("srv/*")):
+        assert f'"{f.parent.name}/{f.name}"' in cmake, f"{f.name} not generated"
+
+
+@pytest.mark.parametrize("script", sorted({s for v in PACKAGES.values() for s in v}))
+def test_console_scripts_on_venv_path(script):
+    assert (BIN / script).is_file(), f"{script} not installed in {BIN}"
+
+
+def test_tribosim_help_from_the_venv():
+    out = subprocess.run([str(BIN / "tribosim"), "--help"], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "usage: tribosim" in out.stdout
+
+
+def test_ruff_clean():
+    ruff = shutil.which("ruff", path=str(BIN)) or shutil.which("ruff")
+    assert ruff, "ruff not installed"
+    out = subprocess.run([ruff, "check", "src", "tests", "benchmarks", "scripts"], cwd=ROOT,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stdout[-4000:]
