@@ -67,6 +67,7 @@ def test_tribosim_help_from_the_venv():
 def test_ruff_clean():
     ruff = shutil.which("ruff", path=str(BIN)) or shutil.which("ruff")
     assert ruff, "ruff not installed"
-    out = subprocess.run([ruff, "check", "src", "tests", "benchmarks", "scripts"], cwd=ROOT,
+    paths = [p for p in ("src", "tests", "benchmarks", "scripts") if (ROOT / p).is_dir()]
+    out = subprocess.run([ruff, "check", *paths], cwd=ROOT,
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout[-4000:]
