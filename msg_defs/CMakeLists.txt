@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BearingKinematics.msg"
   "msg/RollerStates.msg"
   "msg/BearingForces.msg"
+  "msg/RollerStatesStamped.msg"
   "srv/ComputeBearingForces.srv"
   DEPENDENCIES std_msgs builtin_interfaces
 )
