@@ -1,2 +1,177 @@
+"""``shaft_dynamics``: the co-simulation master node.
+
+Owns simulated time: integrates the flexible shaft with the linearly implicit
+scheme (exactly one bearing service call per step), publishes ``/clock`` after
+every step (the other nodes run with ``use_sim_time``), ``bearing_kinematics``
+every step and ``roller_states`` every ``simulation.roller_decimation`` steps.
+
+Lockstep protocol, per step n:
+  1. take the excitation of the step from ``excitation_state`` by step index
+     (the excitation node runs at most ``window`` steps ahead of ``/clock``);
+  2. predict the seat kinematics, publish them, call ``compute_bearing_forces``;
+  3. solve the step with the returned forces and tangents, publish ``/clock``.
+All topics are reliable with history depths above the run-ahead window. The
+run starts only when discovery has matched every publisher, subscriber and the
+service (and the recorder has reported ready); a peer silent for ``timeout``
+seconds (default 2) stops the master with an error naming it (exit code 3).
+
+The integrator is the same object and the same step function as in the
+in-process co-simulation; only the providers differ (ROS instead of direct
+calls), so the time histories are identical.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import rclpy
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock as ClockMsg
+from std_msgs.msg import String
+from tribo_interfaces.msg import BearingKinematics, RollerStatesStamped
+from tribo_interfaces.srv import ComputeBearingForces
+
+from .ros_providers import PeerError, PeerTimeout, RosBearingProvider, RosExcitationProvider, spin_until
+
+MASTER_SECTIONS = ("shaft", "gear", "motor", "simulation", "integrator", "bearing", "solids",
+                   "lubricant", "film_solver")
+
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                       reliability=ReliabilityPolicy.RELIABLE)
+STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                      reliability=ReliabilityPolicy.RELIABLE)
+STATUS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+EXIT_PEER_TIMEOUT = 3
+EXIT_PEER_ERROR = 4
+
+
+class ShaftDynamicsMaster(Node):
+    def __init__(self, **kwargs):
+        super().__init__("shaft_dynamics", automatically_declare_parameters_from_overrides=True,
+                         **kwargs)
+        from tribo_bearing_node.ros_params import sections_from_node
+
+        self.raw = sections_from_node(self, MASTER_SECTIONS)
+        self.model = str(self._param("model", self.raw.get("simulation", {}).get("model",
+                                                                                 "lubricated")))
+        self.timeout = float(self._param("timeout", 2.0))
+        self.startup_timeout = float(self._param("startup_timeout", 60.0))
+        self.wait_for_recorder = bool(self._param("wait_for_recorder", False))
+        self.result_file = str(self._param("result_file", ""))
+        service = str(self._param("service_name", "compute_bearing_forces"))
+        self.clock_pub = self.create_publisher(ClockMsg, "/clock", CLOCK_QOS)
+        self.kin_pub = self.create_publisher(BearingKinematics, "bearing_kinematics", STEP_QOS)
+        self.roller_pub = self.create_publisher(RollerStatesStamped, "roller_states", STEP_QOS)
+        self.client = self.create_client(ComputeBearingForces, service)
+        self.recorder_ready = False
+        self.create_subscription(String, "/recorder/status", self._on_recorder_status,
+                                 STATUS_QOS)
+
+    def _param(self, name, default):
+        if not self.has_parameter(name):
+            self.declare_parameter(name, default)
+        return self.get_parameter(name).value
+
+    def _on_recorder_status(self, msg: String) -> None:
+        self.recorder_ready = msg.data == "ready"
+
+    # -- discovery -------------------------------------------------------------------
+    def wait_for_peers(self, executor, excitation: RosExcitationProvider) -> None:
+        """Block until every endpoint of the run has matched (no sleep-and-hope)."""
+        n_rec = 1 if self.wait_for_recorder else 0
+        conditions = [
+            ("the bearing service " + self.client.srv_name, self.client.service_is_ready),
+            ("an excitation publisher", lambda: excitation.subscription.get_publisher_count() >= 1),
+            # excitation + bearing service (use_sim_time) + recorder subscribe to /clock
+            (f"{2 + n_rec} /clock subscribers", lambda: self.clock_pub.get_subscription_count() >= 2 + n_rec),
+            (f"{n_rec} kinematics subscribers", lambda: self.kin_pub.get_subscription_count() >= n_rec),
+            (f"{n_rec} roller-state subscribers", lambda: self.roller_pub.get_subscription_count() >= n_rec),
+        ]
+        if self.wait_for_recorder:
+            conditions.append(("the recorder's ready status", lambda: self.recorder_ready))
+        deadline = time.monotonic() + self.startup_timeout
+        for what, cond in conditions:
+            if not spin_until(executor, cond, max(0.0, deadline - time.monotonic())):
+                raise PeerTimeout(f"start-up: {what} not discovered within {self.startup_timeout} s")
+
+    def publish_clock(self, t: float) -> None:
+        msg = ClockMsg()
+        ns = int(round(t * 1e9))
+        msg.clock.sec, msg.clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+        self.clock_pub.publish(msg)
+
+    def flush(self) -> None:
+        """Wait until every subscriber acknowledged what was published (reliable QoS)."""
+        for pub in (self.kin_pub, self.roller_pub, self.clock_pub):
+            pub.wait_for_all_acked(Duration(seconds=5.0))
+
+    # -- the run ---------------------------------------------------------------------
+    def run(self, executor) -> int:
+        from .cosim_driver import build_driver
+
+        excitation = RosExcitationProvider(
+            self, executor, "excitation_state",
+            QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000,
+                       reliability=ReliabilityPolicy.RELIABLE), self.timeout)
+        bearings = RosBearingProvider(self, executor, self.client, self.kin_pub, self.timeout)
+        driver = build_driver(self.raw, self.model)
+        self.wait_for_peers(executor, excitation)
+        log = self.get_logger()
+        log.info(f"all peers matched; running {driver.n_steps} steps of {driver.time_step} s")
+        print("STEP0", flush=True)
+        self.publish_clock(0.0)
+
+        def after_step(n, t, forces):
+            self.publish_clock(t)
+            if forces.rollers:
+                self.roller_pub.publish(driver.roller_message(n, forces))
+
+        t0 = time.monotonic()
+        driver.run(bearings, excitation, after_step)
+        wall = time.monotonic() - t0
+        self.flush()
+        if self.result_file:
+            driver.save(self.result_file)
+        print(f"done: {driver.n_steps} steps in {wall:.2f} s "
+              f"({driver.n_steps / wall:.0f} steps/s)", flush=True)
+        return 0
+
+
 def main(args=None):
-    raise SystemExit("not implemented yet")
+    rclpy.init(args=args)
+    try:
+        node = ShaftDynamicsMaster()
+    except (ValueError, KeyError) as exc:
+        print(f"shaft_dynamics: configuration error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    from rclpy.experimental import EventsExecutor
+
+    executor = EventsExecutor()
+    executor.add_node(node)
+    rc = 0
+    try:
+        rc = node.run(executor)
+    except PeerTimeout as exc:
+        print(f"shaft_dynamics: ERROR: {exc}", file=sys.stderr, flush=True)
+        rc = EXIT_PEER_TIMEOUT
+    except PeerError as exc:
+        print(f"shaft_dynamics: ERROR: {exc}", file=sys.stderr, flush=True)
+        rc = EXIT_PEER_ERROR
+    except (KeyboardInterrupt, ExternalShutdownException):
+        rc = 130
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return rc
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

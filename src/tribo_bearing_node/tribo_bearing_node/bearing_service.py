@@ -1,2 +1,138 @@
+"""``bearing_service``: the lubricated bearing model as a ROS 2 service.
+
+Serves ``tribo_interfaces/srv/ComputeBearingForces`` for every bearing of the
+request in one call. A thin adapter: parameters -> :class:`BearingModel`,
+message -> :class:`BearingKinematicsSample`, the model's answer -> message.
+
+Parameters
+----------
+model : str
+    ``dry`` or ``lubricated`` (default ``lubricated``).
+service_name : str
+    Default ``compute_bearing_forces``.
+max_abs_displacement : float
+    Largest inner-race displacement (|y|, |z|) accepted, m (default 1e-4: fifty
+    times the largest elastic approach of the preset; anything beyond is a broken
+    peer, not a bearing state).
+bearing.*, solids.*, lubricant.*, film_solver.*
+    The sections of the shared configuration (``tribosim run`` generates them;
+    see :mod:`tribo_bearing_node.ros_params`).
+
+A request with bad content gets ``STATUS_BAD_INPUT`` and a message naming the
+field and value; the node keeps serving. Service introspection (contents) puts
+every request and response on ``<service>/_service_event`` for the recorder.
+"""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.service_introspection import ServiceIntrospectionState
+from tribo_interfaces.msg import BearingForces
+from tribo_interfaces.srv import ComputeBearingForces
+
+from .conversions import forces_to_msg, kinematics_from_msg
+from .interface import STATUS_BAD_INPUT, BearingKinematicsSample
+from .ros_executor import spin_node
+from .ros_params import sections_from_node
+
+BEARING_SECTIONS = ("bearing", "solids", "lubricant", "film_solver")
+
+#: QoS of the service event topic: reliable and deep enough that a recorder that
+#: is a few hundred steps behind loses nothing.
+SERVICE_EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                               reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.VOLATILE)
+
+
+def check_displacement_bounds(kin: BearingKinematicsSample, limit: float) -> None:
+    """Reject displacements no bearing state can have (ValueError names field and value)."""
+    for name in ("y", "z"):
+        values = np.asarray(getattr(kin, name), dtype=float)
+        bad = np.flatnonzero(np.abs(values) > limit)
+        if bad.size:
+            i = int(bad[0])
+            raise ValueError(f"kinematics.{name}[{i}] = {values[i]!r} m: expected |{name}| <= "
+                             f"{limit!r} m (max_abs_displacement)")
+
+
+class BearingService(Node):
+    """The bearing force service node."""
+
+    def __init__(self, **kwargs):
+        super().__init__("bearing_service",
+                         automatically_declare_parameters_from_overrides=True, **kwargs)
+        from .bearing import BearingModel
+        from .parameters import BearingParameters
+
+        self.model_name = self._param("model", "lubricated")
+        service_name = self._param("service_name", "compute_bearing_forces")
+        self.max_abs_displacement = float(self._param("max_abs_displacement", 1.0e-4))
+        params = BearingParameters.from_config(sections_from_node(self, BEARING_SECTIONS))
+        self.model = BearingModel(params, model=self.model_name)
+        self._warm_up()
+        self.service = self.create_service(ComputeBearingForces, service_name, self.on_request)
+        self.service.configure_introspection(self.get_clock(), SERVICE_EVENT_QOS,
+                                             ServiceIntrospectionState.CONTENTS)
+        self.requests = 0
+        self.bad_requests = 0
+        self.get_logger().info(f"serving {self.service.service_name} ({self.model_name} model)")
+
+    def _param(self, name: str, default):
+        if not self.has_parameter(name):
+            self.declare_parameter(name, default)
+        return self.get_parameter(name).value
+
+    def _warm_up(self) -> None:
+        """Compile (or load from cache) the numba kernel before the first request."""
+        z = np.zeros(2)
+        self.model.compute(BearingKinematicsSample(0, 0.0, z, z, z, z, np.full(2, 100.0), z))
+
+    def on_request(self, request, response):
+        """Evaluate the model; answer bad input with an error status, never raise."""
+        self.requests += 1
+        kin_msg = request.kinematics
+        try:
+            kin = kinematics_from_msg(kin_msg)
+            check_displacement_bounds(kin, self.max_abs_displacement)
+            out = self.model.compute(kin, want_rollers=bool(request.want_rollers))
+            response.forces = forces_to_msg(out, kin.time)
+            response.forces.header = kin_msg.header
+        except Exception as exc:  # noqa: BLE001 - any failure becomes an error status
+            self.bad_requests += 1
+            f = BearingForces()
+            f.header = kin_msg.header
+            f.step = kin_msg.step
+            f.status = STATUS_BAD_INPUT
+            f.message = str(exc) if isinstance(exc, ValueError) else f"{type(exc).__name__}: {exc}"
+            response.forces = f
+            self.get_logger().warning(f"step {kin_msg.step}: bad request: {f.message}")
+        return response
+
+
 def main(args=None):
-    raise SystemExit("not implemented yet")
+    rclpy.init(args=args)
+    try:
+        node = BearingService()
+    except ValueError as exc:
+        print(f"bearing_service: configuration error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    print("READY", flush=True)
+    try:
+        spin_node(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.get_logger().info(f"served {node.requests} requests ({node.bad_requests} rejected)")
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

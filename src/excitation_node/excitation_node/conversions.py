@@ -1,0 +1,32 @@
+"""Conversions between :class:`.interface.ExcitationSample` and the
+``tribo_interfaces/msg/ExcitationState`` message (float64 fields, exact)."""
+from __future__ import annotations
+
+from dataclasses import fields
+
+from builtin_interfaces.msg import Time
+from tribo_interfaces.msg import ExcitationState
+
+from .interface import ExcitationSample
+
+_FLOAT_FIELDS = [f.name for f in fields(ExcitationSample) if f.name != "step"]
+
+
+def _stamp(time: float) -> Time:
+    ns = int(round(time * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def excitation_to_msg(s: ExcitationSample) -> ExcitationState:
+    msg = ExcitationState()
+    msg.header.stamp = _stamp(s.time)
+    msg.header.frame_id = "shaft"
+    msg.step = int(s.step)
+    for name in _FLOAT_FIELDS:
+        setattr(msg, name, float(getattr(s, name)))
+    return msg
+
+
+def excitation_from_msg(msg: ExcitationState) -> ExcitationSample:
+    return ExcitationSample(step=int(msg.step),
+                            **{name: float(getattr(msg, name)) for name in _FLOAT_FIELDS})

@@ -1,0 +1,99 @@
+"""ROS-backed providers for the shaft integrator: the same
+:class:`~tribo_bearing_node.interface.BearingForceProvider` and
+:class:`~excitation_node.interface.ExcitationProvider` protocols the in-process
+co-simulation uses, implemented over a service client and a topic.
+
+Both wait by spinning the owning node's executor (from the calling thread) and
+raise :class:`PeerTimeout` naming the silent peer after ``timeout`` seconds.
+"""
+from __future__ import annotations
+
+import time
+
+from excitation_node.conversions import excitation_from_msg
+from excitation_node.interface import ExcitationSample
+from tribo_bearing_node.conversions import forces_from_msg, kinematics_to_msg
+from tribo_bearing_node.interface import (
+    STATUS_BAD_INPUT,
+    BearingForcesSample,
+    BearingKinematicsSample,
+)
+
+
+class PeerTimeout(RuntimeError):
+    """A peer node did not answer in time; the message names it."""
+
+
+class PeerError(RuntimeError):
+    """A peer answered with an error status."""
+
+
+def spin_until(executor, done, timeout: float) -> bool:
+    """Spin ``executor`` until ``done()`` or ``timeout`` s elapse; True if done."""
+    if done():
+        return True
+    deadline = time.monotonic() + timeout
+    while True:
+        executor.spin_once(timeout_sec=min(0.05, max(0.0, deadline - time.monotonic())))
+        if done():
+            return True
+        if time.monotonic() >= deadline:
+            return False
+
+
+class RosExcitationProvider:
+    """Excitation by step index from the ``excitation_state`` topic."""
+
+    def __init__(self, node, executor, topic: str, qos, timeout: float):
+        from tribo_interfaces.msg import ExcitationState
+
+        self.executor = executor
+        self.timeout = timeout
+        self.buffer: dict[int, ExcitationSample] = {}
+        self.subscription = node.create_subscription(ExcitationState, topic, self._on_msg, qos)
+
+    def _on_msg(self, msg) -> None:
+        self.buffer[int(msg.step)] = excitation_from_msg(msg)
+
+    def sample(self, step: int, time: float) -> ExcitationSample:
+        if not spin_until(self.executor, lambda: step in self.buffer, self.timeout):
+            raise PeerTimeout(
+                f"excitation node went silent: no ExcitationState for step {step} on "
+                f"{self.subscription.topic_name} within {self.timeout} s")
+        sample = self.buffer.pop(step)
+        if abs(sample.time - time) > 1e-12 * max(1.0, abs(time)):
+            raise PeerError(f"excitation step {step} has time {sample.time!r} s, expected "
+                            f"{time!r} s (time_step mismatch between nodes?)")
+        return sample
+
+
+class RosBearingProvider:
+    """Bearing forces from the ``ComputeBearingForces`` service, one call per step;
+    publishes the kinematics of every step on the way."""
+
+    def __init__(self, node, executor, client, kinematics_publisher, timeout: float):
+        self.node = node
+        self.executor = executor
+        self.client = client
+        self.publisher = kinematics_publisher
+        self.timeout = timeout
+        self.last_rollers = None
+
+    def compute(self, kinematics: BearingKinematicsSample,
+                want_rollers: bool = False) -> BearingForcesSample:
+        from tribo_interfaces.srv import ComputeBearingForces
+
+        request = ComputeBearingForces.Request()
+        request.kinematics = kinematics_to_msg(kinematics)
+        request.want_rollers = bool(want_rollers)
+        self.publisher.publish(request.kinematics)
+        future = self.client.call_async(request)
+        if not spin_until(self.executor, future.done, self.timeout):
+            self.client.remove_pending_request(future)
+            raise PeerTimeout(
+                f"bearing node went silent: {self.client.srv_name} did not answer step "
+                f"{kinematics.step} within {self.timeout} s")
+        forces = forces_from_msg(future.result().forces)
+        if forces.status == STATUS_BAD_INPUT:
+            raise PeerError(f"bearing service rejected step {kinematics.step}: {forces.message}")
+        return forces

@@ -1,0 +1,63 @@
+"""ROS parameters <-> the nested sections of the shared configuration.
+
+The launcher writes the whole shared configuration as one ``ros__parameters`` YAML
+(``/**: {ros__parameters: {bearing: {...}, lubricant: {...}, ...}}``); a node created
+with ``automatically_declare_parameters_from_overrides=True`` then holds dotted
+parameters (``bearing.contact.slices``) which :func:`sections_from_node` folds back
+into the nested dict that the physics packages' ``from_config`` constructors read.
+"""
+from __future__ import annotations
+
+from typing import Any, Iterable
+
+
+def nest(flat: dict[str, Any]) -> dict[str, Any]:
+    """Dotted names -> nested dicts.
+
+    >>> nest({"bearing.contact.slices": 20, "bearing.roller_count": 17, "model": "dry"})
+    {'bearing': {'contact': {'slices': 20}, 'roller_count': 17}, 'model': 'dry'}
+    """
+    out: dict[str, Any] = {}
+    for name, value in flat.items():
+        *parents, leaf = name.split(".")
+        d = out
+        for p in parents:
+            d = d.setdefault(p, {})
+        d[leaf] = value
+    return out
+
+
+def flatten(nested: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested dicts -> dotted names (inverse of :func:`nest`).
+
+    >>> flatten({"a": {"b": 1, "c": {"d": [1.0, 2.0]}}})
+    {'a.b': 1, 'a.c.d': [1.0, 2.0]}
+    """
+    out: dict[str, Any] = {}
+    for key, value in nested.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def sections_from_node(node, sections: Iterable[str]) -> dict[str, Any]:
+    """The given top-level sections of the node's parameters, as nested dicts."""
+    flat = {}
+    for section in sections:
+        for name, param in node.get_parameters_by_prefix(section).items():
+            value = param.value
+            if isinstance(value, (list, tuple)) or hasattr(value, "tolist"):
+                value = list(value)
+            flat[f"{section}.{name}"] = value
+    return nest(flat)
+
+
+def params_document(raw_config: dict[str, Any], node_name: str = "/**",
+                    extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """A ``ros__parameters`` document holding the shared configuration (and extras)."""
+    params = dict(raw_config)
+    params.update(extra or {})
+    return {node_name: {"ros__parameters": params}}

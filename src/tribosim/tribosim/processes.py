@@ -1,0 +1,90 @@
+"""Starting and stopping the co-simulation's node processes.
+
+Each node runs as its own process in its own session (process group), so a
+stop reaches everything it started. Used by ``tribosim run --transport ros``,
+the ROS benchmark and the ROS tests' launcher.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Callable, Optional
+
+
+def executable(name: str) -> str:
+    """Path of a console script of this environment (next to the interpreter)."""
+    candidate = Path(sys.executable).parent / name
+    if candidate.is_file():
+        return str(candidate)
+    raise FileNotFoundError(f"console script {name!r} not found next to {sys.executable}; "
+                            f"is the workspace installed (make setup)?")
+
+
+class NodeProcess:
+    """One node process; stdout/stderr lines go to a log file and optional callback."""
+
+    def __init__(self, name: str, argv: list[str], log_path: Path,
+                 on_line: Optional[Callable[[str, str], None]] = None,
+                 env: Optional[dict] = None):
+        self.name = name
+        self.argv = argv
+        self.log_path = log_path
+        self.on_line = on_line
+        self._log = open(log_path, "w", buffering=1)
+        self.proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, start_new_session=True,
+                                     env={**os.environ, **(env or {})})
+        self.ready = threading.Event()
+        self._thread = threading.Thread(target=self._pump, daemon=True)
+        self._thread.start()
+
+    def _pump(self) -> None:
+        for line in self.proc.stdout:
+            line = line.rstrip("\n")
+            self._log.write(line + "\n")
+            if line == "READY":
+                self.ready.set()
+            if self.on_line:
+                self.on_line(self.name, line)
+
+    def wait_ready(self, timeout: float) -> bool:
+        """Wait for the process to print READY (False on timeout or exit)."""
+        deadline = time.monotonic() + timeout
+        while not self.ready.wait(0.05):
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                return False
+        return True
+
+    def wait(self, timeout: Optional[float] = None) -> Optional[int]:
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            return None
+
+    def stop(self, grace: float = 10.0) -> Optional[int]:
+        """SIGINT (clean shutdown), then SIGKILL to the group after ``grace`` s."""
+        if self.proc.poll() is None:
+            try:
+                os.killpg(self.proc.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+            if self.wait(grace) is None:
+                try:
+                    os.killpg(self.proc.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                self.wait(grace)
+        self._thread.join(timeout=2.0)
+        self._log.close()
+        return self.proc.returncode
+
+    def tail(self, n: int = 20) -> str:
+        try:
+            return "\n".join(self.log_path.read_text().splitlines()[-n:])
+        except OSError:
+            return ""
