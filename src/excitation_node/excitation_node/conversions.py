@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 
-from builtin_interfaces.msg import Time
+from tribo_bearing_node.conversions import stamp_from_time
 from tribo_interfaces.msg import ExcitationState
 
 from .interface import ExcitationSample
@@ -12,14 +12,9 @@ from .interface import ExcitationSample
 _FLOAT_FIELDS = [f.name for f in fields(ExcitationSample) if f.name != "step"]
 
 
-def _stamp(time: float) -> Time:
-    ns = int(round(time * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
 def excitation_to_msg(s: ExcitationSample) -> ExcitationState:
     msg = ExcitationState()
-    msg.header.stamp = _stamp(s.time)
+    msg.header.stamp = stamp_from_time(s.time)
     msg.header.frame_id = "shaft"
     msg.step = int(s.step)
     for name in _FLOAT_FIELDS:

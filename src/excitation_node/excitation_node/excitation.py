@@ -21,17 +21,13 @@ expected_subscribers : int
 from __future__ import annotations
 
 import math
-import sys
-
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from tribo_interfaces.msg import ExcitationState
 
-from tribo_bearing_node.ros_executor import spin_node
+from tribo_bearing_node.ros_executor import run_node
 
 from .conversions import excitation_to_msg
 
@@ -114,22 +110,7 @@ class ExcitationPublisher(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = ExcitationPublisher()
-    except (ValueError, KeyError) as exc:
-        print(f"excitation: configuration error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    print("READY", flush=True)
-    try:
-        spin_node(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(ExcitationPublisher, "excitation", args)
 
 
 if __name__ == "__main__":

@@ -24,11 +24,7 @@ every request and response on ``<service>/_service_event`` for the recorder.
 """
 from __future__ import annotations
 
-import sys
-
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
@@ -37,7 +33,7 @@ from tribo_interfaces.srv import ComputeBearingForces
 
 from .conversions import forces_to_msg, kinematics_from_msg
 from .interface import STATUS_BAD_INPUT, BearingKinematicsSample
-from .ros_executor import spin_node
+from .ros_executor import run_node
 from .ros_params import sections_from_node
 
 BEARING_SECTIONS = ("bearing", "solids", "lubricant", "film_solver")
@@ -87,6 +83,9 @@ class BearingService(Node):
             self.declare_parameter(name, default)
         return self.get_parameter(name).value
 
+    def on_exit(self) -> None:
+        self.get_logger().info(f"served {self.requests} requests ({self.bad_requests} rejected)")
+
     def _warm_up(self) -> None:
         """Compile (or load from cache) the numba kernel before the first request."""
         z = np.zeros(2)
@@ -115,23 +114,7 @@ class BearingService(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = BearingService()
-    except ValueError as exc:
-        print(f"bearing_service: configuration error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    print("READY", flush=True)
-    try:
-        spin_node(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.get_logger().info(f"served {node.requests} requests ({node.bad_requests} rejected)")
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(BearingService, "bearing_service", args)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,8 @@ the context shuts down (SIGINT/SIGTERM via rclpy's signal handlers).
 """
 from __future__ import annotations
 
+import sys
+
 import rclpy
 
 
@@ -28,3 +30,32 @@ def spin_node(node, executor=None, period: float = 0.1) -> None:
             executor.spin_once(timeout_sec=period)
     finally:
         executor.shutdown()
+
+
+def run_node(factory, name: str, args=None) -> int:
+    """``main()`` of a serving node: init, build, print READY, spin, shut down.
+
+    A configuration error (ValueError/KeyError from the parameter models) is
+    printed naming the node and returns exit code 2.
+    """
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=args)
+    try:
+        node = factory()
+    except (ValueError, KeyError) as exc:
+        print(f"{name}: configuration error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    print("READY", flush=True)
+    try:
+        spin_node(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        on_exit = getattr(node, "on_exit", None)
+        if on_exit:
+            on_exit()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

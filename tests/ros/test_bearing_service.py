@@ -1,0 +1,106 @@
+"""The bearing service node in its own process: it answers exactly what the
+in-process model computes, rejects bad requests with an error status naming the
+field, keeps serving, and publishes every exchange on the service event topic."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from tribo_interfaces.msg import BearingForces
+from tribo_interfaces.srv import ComputeBearingForces
+
+from tribo_bearing_node.bearing import BearingModel
+from tribo_bearing_node.conversions import forces_from_msg, kinematics_to_msg
+from tribo_bearing_node.interface import BearingKinematicsSample
+from tribo_bearing_node.parameters import BearingParameters
+from tribosim.config import load_config
+from tribosim.processes import executable
+from tribosim.ros_run import write_run_files
+
+pytestmark = pytest.mark.ros
+
+SPEED = 12500 * 2 * math.pi / 60  # rad/s
+
+
+def _kin(step, y, z, ydot=(0.0, 0.0), zdot=(0.0, 0.0), speed=SPEED, n=2):
+    return BearingKinematicsSample(step, step * 5e-6, np.asarray(y, float), np.asarray(z, float),
+                                   np.asarray(ydot, float), np.asarray(zdot, float),
+                                   np.full(n, speed), np.full(n, 0.37 * step))
+
+
+@pytest.fixture
+def service(start_process, tmp_path, ros_node, spin):
+    cfg = load_config()
+    _, params = write_run_files(cfg, tmp_path)
+    proc = start_process([executable("bearing_service"), "--ros-args", "--params-file",
+                          str(params), "-p", "model:=lubricated", "-p",
+                          "service_name:=/test_bearing"])
+    proc.wait_for("READY", timeout=60)
+    client = ros_node.create_client(ComputeBearingForces, "/test_bearing")
+    assert client.wait_for_service(timeout_sec=30.0)
+    model = BearingModel(BearingParameters.from_config(cfg.raw), model="lubricated")
+
+    def call(kin_msg, want_rollers=False):
+        req = ComputeBearingForces.Request(kinematics=kin_msg, want_rollers=want_rollers)
+        fut = client.call_async(req)
+        assert spin(ros_node, fut.done, 10.0), "no answer"
+        return fut.result().forces
+    return call, model
+
+
+def test_answers_equal_the_in_process_model(service):
+    call, model = service
+    for step, (y, z) in enumerate([((1e-6, -2e-6), (0.5e-6, 3e-6)), ((0.0, 0.0), (0.0, 0.0)),
+                                   ((-4e-6, 1e-7), (2e-6, -1e-6))]):
+        kin = _kin(step, y, z, ydot=(1e-3, -2e-3), zdot=(0.0, 5e-4))
+        got = forces_from_msg(call(kinematics_to_msg(kin), want_rollers=True))
+        ref = model.compute(kin, want_rollers=True)
+        assert got.status == BearingForces.STATUS_OK and got.step == step
+        # float64 end to end: bit-identical, not merely close
+        np.testing.assert_array_equal(got.force, ref.force)
+        np.testing.assert_array_equal(got.stiffness, ref.stiffness)
+        np.testing.assert_array_equal(got.damping, ref.damping)
+        np.testing.assert_array_equal(got.min_film_thickness, ref.min_film_thickness)
+        assert len(got.rollers) == 2
+        np.testing.assert_array_equal(got.rollers[1].contact_force, ref.rollers[1].contact_force)
+
+
+@pytest.mark.parametrize("mutate, field", [
+    (lambda m: setattr(m, "y", [float("nan"), 0.0]), "y"),
+    (lambda m: setattr(m, "zdot", [0.0, float("inf")]), "zdot"),
+    (lambda m: setattr(m, "shaft_speed", [-10.0, -10.0]), "shaft_speed"),
+    (lambda m: setattr(m, "z", [0.0, 0.0, 0.0]), "z"),
+    (lambda m: setattr(m, "y", [0.05, 0.0]), "y"),  # 50 mm: absurd approach
+])
+def test_bad_request_gets_error_status_and_service_goes_on(service, mutate, field):
+    call, model = service
+    bad = kinematics_to_msg(_kin(7, (1e-6, 0.0), (0.0, 1e-6)))
+    mutate(bad)
+    answer = call(bad)
+    assert answer.status == BearingForces.STATUS_BAD_INPUT
+    assert field in answer.message, answer.message
+    assert answer.step == 7 and len(answer.force_y) == 0
+    good = _kin(8, (1e-6, 0.0), (0.0, 1e-6))
+    ok = forces_from_msg(call(kinematics_to_msg(good)))
+    assert ok.status == BearingForces.STATUS_OK
+    np.testing.assert_array_equal(ok.force, model.compute(good).force)
+
+
+def test_every_exchange_is_on_the_service_event_topic(service, ros_node, spin):
+    call, _ = service
+    events = []
+    sub = ros_node.create_subscription(ComputeBearingForces.Event, "/test_bearing/_service_event",
+                                       events.append,
+                                       QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    assert spin(ros_node, lambda: sub.get_publisher_count() >= 1, 30.0)
+    call(kinematics_to_msg(_kin(11, (2e-6, 0.0), (0.0, 0.0))))
+    assert spin(ros_node, lambda: len(events) >= 2, 10.0), f"{len(events)} events"
+    kinds = sorted(e.info.event_type for e in events)
+    from service_msgs.msg import ServiceEventInfo
+    assert kinds == [ServiceEventInfo.REQUEST_RECEIVED, ServiceEventInfo.RESPONSE_SENT]
+    req = next(e for e in events if e.info.event_type == ServiceEventInfo.REQUEST_RECEIVED)
+    assert req.request[0].kinematics.step == 11 and list(req.request[0].kinematics.y) == [2e-6, 0.0]
+    resp = next(e for e in events if e.info.event_type == ServiceEventInfo.RESPONSE_SENT)
+    assert resp.response[0].forces.step == 11 and resp.response[0].forces.force_y[0] < 0.0
