@@ -1,8 +1,9 @@
 """``shaft_dynamics``: the co-simulation master node.
 
 Owns simulated time: integrates the flexible shaft with the linearly implicit
-scheme (exactly one bearing service call per step), publishes ``/clock`` after
-every step (the other nodes run with ``use_sim_time``), ``bearing_kinematics``
+scheme (exactly one bearing service call per step), publishes ``/clock`` every
+``clock_decimation`` steps (default 10, and after the last step; the other nodes
+run with ``use_sim_time``; the messages carry their own exact times), ``bearing_kinematics``
 every step and ``roller_states`` every ``simulation.roller_decimation`` steps.
 
 Lockstep protocol, per step n:
@@ -64,6 +65,9 @@ class ShaftDynamicsMaster(Node):
         self.startup_timeout = float(self._param("startup_timeout", 60.0))
         self.wait_for_recorder = bool(self._param("wait_for_recorder", False))
         self.result_file = str(self._param("result_file", ""))
+        self.clock_decimation = int(self._param("clock_decimation", 10))
+        if self.clock_decimation < 1:
+            raise ValueError(f"clock_decimation = {self.clock_decimation}: expected >= 1 step")
         service = str(self._param("service_name", "compute_bearing_forces"))
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", CLOCK_QOS)
         self.kin_pub = self.create_publisher(BearingKinematics, "bearing_kinematics", STEP_QOS)
@@ -127,8 +131,11 @@ class ShaftDynamicsMaster(Node):
         print("STEP0", flush=True)
         self.publish_clock(0.0)
 
+        last = driver.n_steps
+
         def after_step(n, t, forces):
-            self.publish_clock(t)
+            if n % self.clock_decimation == 0 or n == last:
+                self.publish_clock(t)
             if forces.rollers:
                 self.roller_pub.publish(driver.roller_message(n, forces))
 

@@ -46,12 +46,14 @@ SERVICE_EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
 
 
 def check_displacement_bounds(kin: BearingKinematicsSample, limit: float) -> None:
-    """Reject displacements no bearing state can have (ValueError names field and value)."""
+    """Reject displacements no bearing state can have (ValueError names field and value).
+
+    NaN passes this check on purpose: the model's own validation names it.
+    """
     for name in ("y", "z"):
         values = np.asarray(getattr(kin, name), dtype=float)
-        bad = np.flatnonzero(np.abs(values) > limit)
-        if bad.size:
-            i = int(bad[0])
+        if np.abs(values).max(initial=0.0) > limit:
+            i = int(np.argmax(np.abs(values) > limit))
             raise ValueError(f"kinematics.{name}[{i}] = {values[i]!r} m: expected |{name}| <= "
                              f"{limit!r} m (max_abs_displacement)")
 
