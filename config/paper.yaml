@@ -22,7 +22,8 @@ bearing:
     slices: 20                   # number of slices over the active length
     active_length: 0.0138        # l_a: roller length less the end chamfers, m
     crown: flat                  # flat | circular | logarithmic
-    crown_drop: 0.0              # crown drop at the roller ends, m (circular/logarithmic)
+    crown_drop: 0.0              # crown drop at the ends of the active length, m (circular/logarithmic)
+    crown_design_load: 1000.0    # design load Q_d of the logarithmic profile, N
     load_deflection: power_fit   # power_fit (source eq. 16) | lundberg (exact, eq. 15)
 
 solids:
@@ -35,24 +36,39 @@ lubricant:
   density: 833.8                 # inlet density, kg/m3
 
 film_solver:
-  tolerance: 1.0e-8              # relative change of h_c between iterations (source: 1e-3)
-  max_iterations: 50
+  tolerance: 1.0e-8              # relative change of h_c (and delta) between iterations, 1 (source: 1e-3)
+  max_iterations: 50             # cap of the (Newton) film-load iterations per roller
   # Rule for rollers outside the load zone (DESIGN.md 2.5):
-  #   maintain_contact: the study's behaviour, the film is carried by every roller
-  #   separate: a roller whose dry approach is below -film_cutoff carries no film
+  #   maintain_contact: the study's behaviour; the Dowson-Toyoda film is used at every
+  #     load, so every roller keeps a (possibly tiny) load and none separates
+  #   separate: below film_cutoff_load the film is held at h_c(film_cutoff_load) instead
+  #     of growing without bound as Q -> 0; a roller whose dry approach a/2 - C is below
+  #     -h_c(film_cutoff_load) separates (zero force and stiffness, continuous)
   unloaded_rule: maintain_contact
+  film_cutoff_load: 1.0          # Q_cut of the separate rule, N
 
 shaft:
+  # Stepped steel shaft (DESIGN.md 1, 3): seats of seat_length centred on the bearing
+  # centres, the main body between them, the pinion (a rigid disk) at mid-span. The shaft
+  # runs from x = 0 (motor end, bearing 0) to x = bearing_span + seat_length.
   bearing_span: 0.4725           # distance between the bearing centres, m
   main_diameter: 0.050           # m
   seat_diameter: 0.025           # bearing seats, m
   seat_length: 0.017             # bearing width taken as seat length, m
   elastic_modulus: 210.0e9       # Pa
-  poisson_ratio: 0.3
+  poisson_ratio: 0.3             # 1 (also sets the shear coefficient 6(1+nu)/(7+6nu))
   density: 7850.0                # kg/m3
-  elements_per_half_span: 8      # mesh density between a bearing seat and the pinion
-  gyroscopic: false
-  rayleigh_damping:              # modal damping ratios at two frequencies
+  # Mesh: Timoshenko elements between a seat and the pinion, and between a seat end and
+  # the bearing centre. The default (8, 1; 104 DOFs) keeps every mode below 7.5 kHz within
+  # 0.8 % of a converged mesh (the 17x mesh order reaches 6 kHz at 21,000 rpm).
+  elements_per_half_span: 8
+  elements_per_half_seat: 1
+  gyroscopic: false              # gyroscopic matrices of the shaft and the pinion
+  gravity: 9.81                  # m/s2 along -z (z vertical); 0 drops the weight (75 N)
+  # Outer diameter of the annulus (inner diameter = main_diameter, width = pinion width)
+  # that stands for the pinion's mass and inertia: pitch | root | tip
+  pinion_mass_diameter: pitch
+  rayleigh_damping:              # C = a M + b K from modal damping ratios at two frequencies
     ratios: [0.01, 0.01]         # 1
     frequencies: [500.0, 6000.0] # Hz
 
@@ -106,6 +122,27 @@ motor:
 simulation:
   speed: 1308.996938995747       # 12,500 rpm, rad/s
   model: lubricated              # dry | lubricated
-  time_step: 5.0e-6              # s
+  time_step: 5.0e-6              # s (envelope within 0.7 % of the converged one at 12,500 rpm)
   duration: 0.2                  # s
-  roller_decimation: 10          # publish per-roller states every N steps
+  roller_decimation: 10          # per-roller states every N steps
+
+integrator:
+  # Generalised-alpha family: newmark (beta, gamma; 1/4, 1/2 = average acceleration, no
+  # numerical damping) | hht (hht_alpha in [-1/3, 0]) | generalized_alpha (rho_infinity)
+  scheme: newmark
+  newmark_beta: 0.25             # 1
+  newmark_gamma: 0.5             # 1
+  hht_alpha: -0.05               # 1
+  rho_infinity: 0.9              # 1, high-frequency spectral radius
+  # Bearing coupling: linearly_implicit = one bearing evaluation per step at the Newmark
+  # predictor, tangents in the implicit solve (what the ROS transport does); newton =
+  # iterate to newton_tolerance (relative force residual, floor 1 N)
+  mode: linearly_implicit
+  newton_tolerance: 1.0e-10      # 1
+  newton_max_iterations: 20      # bearing evaluations per step at most
+  initial_state: static          # static (equilibrium under weight + mean excitation) | rest
+  output_decimation: 1           # record every N steps
+  tracked_bearing: 0             # per-roller history of this bearing ...
+  tracked_roller: 0              # ... and roller
+  reduction: none                # none | craig_bampton (boundary: seats + pinion)
+  interior_modes: 20             # fixed-interface modes kept by craig_bampton

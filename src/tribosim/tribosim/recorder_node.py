@@ -1,2 +1,422 @@
-def main(args=None):
-    raise SystemExit("not implemented yet")
+"""The ``recorder`` node: records every topic of a run into an MCAP bag.
+
+Usage::
+
+    recorder --bag bags/RUN --config RUN_CONFIG.yaml [--topic NAME:TYPE ...]
+             [--optional-topic NAME:TYPE ...] [--meta KEY=VALUE ...] [--ros-args ...]
+
+It subscribes with raw (serialised) subscriptions -- the recorder never deserialises
+-- to each topic (default: the run's topics, :data:`DEFAULT_TOPICS`, service event
+topic included) and writes ``bags/RUN/`` in the rosbag2 layout through
+:class:`tribosim.bag.writer.BagWriter`: ``metadata.yaml`` plus ``RUN_0.mcap`` with
+``ros2msg`` schemas, ``cdr`` messages, channel metadata ``offered_qos_profiles`` and
+``topic_type_hash``, chunked (128 KiB, zstd, and at most 1 s old) so that a killed
+recorder leaves a file readable up to its last complete chunk.
+
+Times: ``log_time`` is the receive time (system clock, ns since the Unix epoch);
+``publish_time`` is the same value. (rosbag2 Jazzy puts the DDS source timestamp
+there, but rclpy's EventsExecutor cannot hand raw messages over with their message
+info; putting the simulated header stamp there instead would mix two epochs in one
+field.) The simulated time is in every message (``header.stamp``, ``/clock``) and is
+what :mod:`tribosim.bag.reader` reports as ``sim_time``.
+
+Configuration: the file given with ``--config`` (the YAML of the shared configuration
+and the run parameters) is stored verbatim as the attachment ``config.yaml``
+(media type ``application/yaml``), and a metadata record ``tribosim.run`` holds the
+``--meta`` pairs, the config path and the topics; both are written at start, outside
+any chunk, so an interrupted bag still has them.
+
+Readiness handshake: QoS of the subscriptions is reliable, volatile, keep-last
+``--depth`` (1000), adapted the way rosbag2 does it once publishers are seen (best
+effort if any publisher is best effort; transient local if all are). When every topic
+of the required list (``--topic``; not ``--optional-topic``) has
+``subscription.get_publisher_count() >= 1``, the recorder publishes ``"ready"`` on
+:data:`STATUS_TOPIC` (``std_msgs/msg/String``, reliable, transient local, depth 1:
+latched, so a master that subscribes later still gets it) and prints ``READY`` on
+stdout. The master waits for it (:func:`wait_until_recorder_ready`) before step 0. The
+status goes ``waiting`` -> ``ready`` -> ``stopping`` -> ``closed``.
+"ready" means the recorder's readers have matched; a publisher's own side of the match
+can lag by a few milliseconds, so a master should also wait until each of its
+publishers has ``get_subscription_count() >= 1`` before publishing step 0.
+
+Stopping: SIGINT or SIGTERM, or a ``std_msgs/msg/String`` on :data:`STOP_TOPIC`
+(reliable, transient local: only latched publishers match) whose data is ``"*"`` or the
+bag directory's name (so a stale latched stop of another run does not stop this one).
+The recorder then keeps receiving until no message has arrived for ``--drain`` s
+(default 0.3 s; at most 5 s), so the messages still in flight when the run ended are
+kept, closes the bag (summary, footer, ``metadata.yaml``), prints
+``CLOSED <mcap path> <message count>`` and exits 0. A second SIGINT closes at once.
+"""
+from __future__ import annotations
+
+import argparse
+import functools
+import os
+import signal
+import socket
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+#: (topic, type) recorded by default: every topic of a ROS run.
+DEFAULT_TOPICS: list[tuple[str, str]] = [
+    ("/clock", "rosgraph_msgs/msg/Clock"),
+    ("/excitation_state", "tribo_interfaces/msg/ExcitationState"),
+    ("/bearing_kinematics", "tribo_interfaces/msg/BearingKinematics"),
+    ("/roller_states", "tribo_interfaces/msg/RollerStatesStamped"),
+    ("/compute_bearing_forces/_service_event", "tribo_interfaces/srv/ComputeBearingForces_Event"),
+]
+STATUS_TOPIC = "/recorder/status"
+STOP_TOPIC = "/recorder/stop"
+READY = "ready"
+#: Name of the configuration attachment and of the run metadata record in the bag.
+CONFIG_ATTACHMENT = "config.yaml"
+RUN_METADATA = "tribosim.run"
+
+
+def latched_qos():
+    """Reliable, transient local, depth 1: the QoS of the status and stop topics."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+@dataclass(frozen=True)
+class TopicSpec:
+    """A topic to record: name, ``pkg/ns/Name`` type, and whether readiness waits for it."""
+
+    name: str
+    type_name: str
+    required: bool = True
+
+    @classmethod
+    def parse(cls, text: str, required: bool = True) -> TopicSpec:
+        """``NAME:TYPE`` -> TopicSpec.
+
+        >>> TopicSpec.parse("/clock:rosgraph_msgs/msg/Clock")
+        TopicSpec(name='/clock', type_name='rosgraph_msgs/msg/Clock', required=True)
+        """
+        from tribosim.bag.schema import normalize_type_name
+
+        name, sep, type_name = text.partition(":")
+        if not sep or not name.startswith("/") or not type_name:
+            raise ValueError(f"--topic {text!r}: expected NAME:TYPE, e.g. /clock:rosgraph_msgs/msg/Clock")
+        return cls(name, normalize_type_name(type_name), required)
+
+
+def recorder_command(bag: str | os.PathLike, config: str | os.PathLike | None = None,
+                     topics: Sequence[tuple[str, str]] | None = None,
+                     optional_topics: Sequence[tuple[str, str]] = (),
+                     meta: dict[str, str] | None = None) -> list[str]:
+    """The argv that starts a recorder (for a launcher: ``subprocess.Popen(argv)``,
+    wait for the ``READY`` line or :func:`wait_until_recorder_ready`, SIGINT at the end)."""
+    argv = [sys.executable, "-m", "tribosim.recorder_node", "--bag", str(bag)]
+    if config is not None:
+        argv += ["--config", str(config)]
+    for name, typ in topics or []:
+        argv += ["--topic", f"{name}:{typ}"]
+    for name, typ in optional_topics:
+        argv += ["--optional-topic", f"{name}:{typ}"]
+    for k, v in (meta or {}).items():
+        argv += ["--meta", f"{k}={v}"]
+    return argv
+
+
+def wait_until_recorder_ready(node, executor, timeout: float) -> bool:
+    """Spin ``executor`` until a recorder has published ``"ready"`` on STATUS_TOPIC.
+
+    For the master node before step 0. Returns False after ``timeout`` s.
+    """
+    from std_msgs.msg import String
+
+    got = []
+    sub = node.create_subscription(String, STATUS_TOPIC, lambda m: got.append(m.data), latched_qos())
+    try:
+        deadline = time.monotonic() + timeout
+        while READY not in got:
+            if time.monotonic() > deadline:
+                return False
+            executor.spin_once(timeout_sec=0.05)
+        return True
+    finally:
+        node.destroy_subscription(sub)
+
+
+class Recorder:
+    """The recording node and its loop (see the module docstring).
+
+    Parameters
+    ----------
+    bag_dir : path
+    topics : list of TopicSpec
+    config_path : path, optional
+        Stored verbatim as the ``config.yaml`` attachment.
+    meta : dict, optional
+        Stored in the ``tribosim.run`` metadata record.
+    depth : int
+        Keep-last depth of the subscriptions.
+    chunk_size : int
+        bytes; compression : str; max_chunk_age : float, s (see BagWriter).
+    drain : float
+        Quiet time that ends the drain after a stop request, s.
+    """
+
+    DRAIN_MAX = 5.0   # s, longest drain after a stop request
+    POLL_PERIOD = 0.1  # s, graph polling (publishers, QoS, readiness)
+
+    def __init__(self, bag_dir, topics: list[TopicSpec], config_path=None, meta=None, *,
+                 depth: int = 1000, chunk_size: int = 128 * 1024, compression: str = "zstd",
+                 max_chunk_age: float = 1.0, drain: float = 0.3, overwrite: bool = False,
+                 context=None, node_name: str = "tribosim_recorder", out=sys.stdout):
+        import rclpy
+        from std_msgs.msg import String
+
+        from tribosim.bag.typesupport import message_class
+        from tribosim.bag.writer import BagWriter
+
+        names = [t.name for t in topics]
+        if len(set(names)) != len(names):
+            raise ValueError(f"topics = {names}: each topic once")
+        if not depth >= 1:
+            raise ValueError(f"depth = {depth!r}: expected >= 1")
+        self.topics = {t.name: t for t in topics}
+        self.classes = {t.name: message_class(t.type_name) for t in topics}
+        config_text = Path(config_path).read_bytes() if config_path is not None else None
+        self.out = out
+        self.depth = depth
+        self.drain = drain
+        self.writer = BagWriter(bag_dir, chunk_size=chunk_size, compression=compression,
+                                max_chunk_age=max_chunk_age, overwrite=overwrite,
+                                library="tribosim recorder")
+        self.bag_name = self.writer.bag_dir.name
+        if config_text is not None:
+            self.writer.add_attachment(CONFIG_ATTACHMENT, config_text, "application/yaml")
+        self.writer.add_metadata(RUN_METADATA, {
+            **(meta or {}),
+            "config_file": str(config_path) if config_path is not None else "",
+            "config_attachment": CONFIG_ATTACHMENT if config_text is not None else "",
+            "topics": " ".join(f"{t.name}:{t.type_name}" for t in topics),
+            "recorder_start_time_ns": str(time.time_ns()),
+            "host": socket.gethostname(),
+        })
+        self.writer.custom_data = {"tribosim.config_attachment": CONFIG_ATTACHMENT if config_text else "",
+                                   **{f"tribosim.{k}": str(v) for k, v in (meta or {}).items()}}
+        self.node = rclpy.create_node(node_name, context=context)
+        self.status_pub = self.node.create_publisher(String, STATUS_TOPIC, latched_qos())
+        self.node.create_subscription(String, STOP_TOPIC, self._on_stop, latched_qos())
+        self.subs: dict[str, object] = {}
+        self.sub_qos: dict[str, tuple] = {}
+        self.offered: dict[str, dict[str, dict]] = {t.name: {} for t in topics}  # gid -> qos
+        for t in topics:
+            self._subscribe(t.name, None)
+        self.ready = False
+        self.stop_reason: str | None = None
+        self.last_message = time.monotonic()
+        self.received = 0
+        self._publish_status("waiting")
+
+    # -- subscriptions ------------------------------------------------------------------
+    def _subscribe(self, topic: str, qos) -> None:
+        from tribosim.bag.qos import adapted_request
+
+        if qos is None:
+            qos = adapted_request([], self.depth)
+        old = self.subs.pop(topic, None)
+        if old is not None:
+            self.node.destroy_subscription(old)
+        self.subs[topic] = self.node.create_subscription(
+            self.classes[topic], topic, functools.partial(self._on_message, topic), qos, raw=True)
+        self.sub_qos[topic] = (qos.reliability, qos.durability)
+
+    def _on_message(self, topic: str, data: bytes) -> None:
+        now = time.time_ns()
+        if topic not in self.writer.topics:
+            self._register(topic)
+        self.writer.write(topic, data, now, now)
+        self.received += 1
+        self.last_message = time.monotonic()
+
+    def _register(self, topic: str) -> None:
+        self.writer.add_topic(topic, self.topics[topic].type_name,
+                              offered_qos_profiles=list(self.offered[topic].values()))
+
+    def _on_stop(self, msg) -> None:
+        if msg.data in ("*", self.bag_name):
+            self.request_stop(f"{STOP_TOPIC} message {msg.data!r}")
+
+    def request_stop(self, reason: str) -> None:
+        if self.stop_reason is None:
+            self.stop_reason = reason
+
+    def _publish_status(self, text: str) -> None:
+        from std_msgs.msg import String
+        self.status_pub.publish(String(data=text))
+
+    # -- graph polling ---------------------------------------------------------------------
+    def poll_graph(self) -> None:
+        """Collect offered QoS, adapt subscription QoS, detect readiness."""
+        from tribosim.bag.qos import adapted_request, qos_to_dict
+
+        for topic in self.topics:
+            infos = self.node.get_publishers_info_by_topic(topic)
+            for info in infos:
+                gid = ".".join(f"{b:02x}" for b in info.endpoint_gid)
+                if gid not in self.offered[topic]:
+                    self.offered[topic][gid] = qos_to_dict(info.qos_profile)
+            if infos:
+                want = adapted_request([qos_to_dict(i.qos_profile) for i in infos], self.depth)
+                if (want.reliability, want.durability) != self.sub_qos[topic]:
+                    self.node.get_logger().info(
+                        f"{topic}: publishers offer {want.reliability.name.lower()}/"
+                        f"{want.durability.name.lower()}; re-subscribing to match them")
+                    self._subscribe(topic, want)
+            if topic in self.writer.topics:
+                self.writer.set_offered_qos(topic, list(self.offered[topic].values()))
+        if not self.ready and all(self.subs[t].get_publisher_count() >= 1
+                                  for t, spec in self.topics.items() if spec.required):
+            self.ready = True
+            for topic in self.topics:     # channels now carry the publishers' QoS
+                if topic not in self.writer.topics and self.offered[topic]:
+                    self._register(topic)
+            self._publish_status(READY)
+            print("READY", file=self.out, flush=True)
+
+    # -- the loop --------------------------------------------------------------------------
+    def spin(self) -> None:
+        """Record until a stop is requested, then drain. Spins from this thread."""
+        from rclpy.experimental import EventsExecutor
+
+        from rclpy.task import Future
+
+        executor = EventsExecutor(context=self.node.context)
+        executor.add_node(self.node)
+        never = Future()
+        try:
+            while self.stop_reason is None and self.node.context.ok():
+                # Stays in the executor's C++ loop for POLL_PERIOD, dispatching every
+                # message that arrives, then returns here for the housekeeping.
+                executor.spin_until_future_complete(never, timeout_sec=self.POLL_PERIOD)
+                self.poll_graph()
+                self.writer.flush_if_due()
+            self._publish_status("stopping")
+            t_stop = time.monotonic()
+            self.last_message = max(self.last_message, t_stop)
+            while self.node.context.ok() and not self._force:
+                now = time.monotonic()
+                if now - self.last_message > self.drain or now - t_stop > self.DRAIN_MAX:
+                    break
+                executor.spin_once(timeout_sec=0.02)
+        finally:
+            executor.remove_node(self.node)
+            executor.shutdown()
+
+    _force = False
+
+    def close(self) -> dict:
+        """Close the bag (summary, footer, metadata.yaml) and the node."""
+        if self.node.context.ok():
+            try:
+                self.poll_graph()
+            except Exception:  # noqa: BLE001 - a graph query during shutdown may fail; QoS stays as last seen
+                pass
+        for topic in self.topics:     # topics that never got a message still get a channel
+            if topic not in self.writer.topics:
+                self._register(topic)
+        meta = self.writer.close()
+        if self.node.context.ok():
+            self._publish_status("closed")
+        self.node.destroy_node()
+        return meta
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="recorder", description=(
+        "Record the co-simulation's topics (service events included) into a rosbag2-layout "
+        "MCAP bag. Prints READY when every required topic has a matched publisher; stops on "
+        "SIGINT/SIGTERM or a /recorder/stop message."))
+    p.add_argument("--bag", required=True, help="bag directory to create, e.g. bags/run1")
+    p.add_argument("--config", help="YAML file of the run's configuration, stored in the bag")
+    p.add_argument("--topic", action="append", default=[], metavar="NAME:TYPE",
+                   help="topic to record and wait for (repeatable; default: the run's topics)")
+    p.add_argument("--optional-topic", action="append", default=[], metavar="NAME:TYPE",
+                   help="topic to record without waiting for it (repeatable)")
+    p.add_argument("--meta", action="append", default=[], metavar="KEY=VALUE",
+                   help="run parameter stored in the bag's tribosim.run metadata (repeatable)")
+    p.add_argument("--depth", type=int, default=1000, help="subscription keep-last depth (1000)")
+    p.add_argument("--chunk-size", type=int, default=128 * 1024, help="chunk size, bytes (131072)")
+    p.add_argument("--compression", choices=["zstd", "lz4", "none"], default="zstd")
+    p.add_argument("--max-chunk-age", type=float, default=1.0,
+                   help="close a chunk once it is this old, s (1.0)")
+    p.add_argument("--drain", type=float, default=0.3,
+                   help="after a stop request, keep recording until this long without a message, s (0.3)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing bag directory")
+    return p
+
+
+def main(args: Sequence[str] | None = None) -> int:
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+    from rclpy.utilities import remove_ros_args
+
+    argv = list(sys.argv if args is None else ["recorder", *args])
+    ns = build_parser().parse_args(remove_ros_args(argv)[1:])   # --ros-args ... go to rclpy
+    try:
+        topics = [TopicSpec.parse(t) for t in ns.topic] if ns.topic else \
+            [TopicSpec(n, t) for n, t in DEFAULT_TOPICS]
+        topics += [TopicSpec.parse(t, required=False) for t in ns.optional_topic]
+        meta = {}
+        for kv in ns.meta:
+            k, sep, v = kv.partition("=")
+            if not sep or not k:
+                raise ValueError(f"--meta {kv!r}: expected KEY=VALUE")
+            meta[k] = v
+        if ns.config is not None and not Path(ns.config).is_file():
+            raise FileNotFoundError(f"--config {ns.config!r}: no such file")
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"recorder: error: {exc}", file=sys.stderr)
+        return 2
+
+    # Our own handlers, installed before anything is created: a signal at any time
+    # ends in a closed bag (rclpy's default handlers would shut the context down at once).
+    signals: list[str] = []
+    holder: list[Recorder] = []
+
+    def on_signal(signum, _frame):
+        signals.append(signal.Signals(signum).name)
+        if holder:
+            if holder[0].stop_reason is not None:
+                holder[0]._force = True
+            holder[0].request_stop(signals[-1])
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    rec = None
+    try:
+        rec = Recorder(ns.bag, topics, ns.config, meta, depth=ns.depth, chunk_size=ns.chunk_size,
+                       compression=ns.compression, max_chunk_age=ns.max_chunk_age,
+                       drain=ns.drain, overwrite=ns.overwrite)
+        holder.append(rec)
+        if signals:
+            rec.request_stop(signals[0])
+        rec.spin()
+    except (FileExistsError, ValueError) as exc:
+        print(f"recorder: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    finally:
+        if rec is not None:
+            meta_out = rec.close()
+            info = meta_out["rosbag2_bagfile_information"]
+            print(f"CLOSED {rec.writer.mcap_path} {info['message_count']}", flush=True)
+            print(f"recorder: stopped ({rec.stop_reason}); {info['message_count']} messages in "
+                  f"{rec.writer.mcap_path}", file=sys.stderr, flush=True)
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

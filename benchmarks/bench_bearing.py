@@ -1,0 +1,270 @@
+"""Benchmark of the bearing kernel: 2 bearings x 17 rollers x 20 slices, lubricated,
+converged film, with tangents.
+
+Reports, for the preset (flat rollers, power fit) and for crowned / exact-Lundberg
+variants:
+  * microseconds per bearing evaluation of ``evaluate_bearing`` called from a fused
+    njit loop (how the shaft integrator calls it) and through ``BearingModel.compute``;
+  * the same states through a plain NumPy implementation of the same equations
+    (benchmarks/_numpy_bearing.py, run in this process) and the speed ratio; the two
+    are checked to agree;
+  * the film iterations per roller and an estimate of the floor set by the
+    transcendental calls (exp/log/pow, counted per evaluation path and priced by a
+    micro-benchmark in the same process);
+  * the warm process start: a fresh interpreter importing the model and making the
+    first call with numba's cache populated, against one importing numpy + numba only.
+
+Run: .venv/bin/python benchmarks/bench_bearing.py
+"""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _numpy_bearing import NumpyBearing  # noqa: E402
+
+from tribo_bearing_node.bearing import (OUT_LENGTH, R_IT, R_Q, BearingModel,  # noqa: E402
+                                        evaluate_bearing)
+from tribo_bearing_node.interface import BearingKinematicsSample  # noqa: E402
+from tribo_bearing_node.kernel_layout import P_CROWN_MIN  # noqa: E402
+from tribo_bearing_node.parameters import BearingParameters  # noqa: E402
+from tribosim.config import load_yaml  # noqa: E402
+
+RPM = 2.0 * math.pi / 60.0
+SPEED = 12500 * RPM
+DT = 5e-6
+N_STEPS = 20000            # numba loop: 2 bearings each
+N_NUMPY = 300              # NumPy baseline steps
+
+
+def trajectory(n):
+    """A vibrating shaft at 12,500 rpm: static sag plus 17x mesh-order whirl, 2 bearings."""
+    t = np.arange(n) * DT
+    fm = 17 * 12500 / 60.0
+    st = np.empty((n, 2, 6))
+    for b, (y0, z0, amp) in enumerate(((0.1e-6, 0.6e-6, 0.3e-6), (-0.05e-6, 0.4e-6, 0.2e-6))):
+        ph = 2 * np.pi * fm * t + b
+        st[:, b, 0] = y0 + amp * np.sin(ph)
+        st[:, b, 1] = z0 + amp * np.cos(1.3 * ph)
+        st[:, b, 2] = amp * 2 * np.pi * fm * np.cos(ph)
+        st[:, b, 3] = -1.3 * amp * 2 * np.pi * fm * np.sin(1.3 * ph)
+        st[:, b, 4] = SPEED
+        st[:, b, 5] = SPEED * t
+    return st
+
+
+@njit(cache=True)
+def fused_loop(states, p, crown, sx, out_all):
+    """What the shaft integrator does per step: one kernel call per bearing."""
+    out = np.empty(OUT_LENGTH)
+    for i in range(states.shape[0]):
+        for b in range(states.shape[1]):
+            s = states[i, b]
+            evaluate_bearing(s[0], s[1], s[2], s[3], s[4], s[5], p, crown, sx, out)
+            for k in range(OUT_LENGTH):
+                out_all[i, b, k] = out[k]
+
+
+@njit(cache=True)
+def _price_exp(n):
+    acc = 0.0
+    for i in range(n):
+        acc += math.exp(-1.0 - i * 1e-9)
+    return acc
+
+
+@njit(cache=True)
+def _price_log(n):
+    acc = 0.0
+    for i in range(n):
+        acc += math.log(1.0 + i * 1e-9)
+    return acc
+
+
+@njit(cache=True)
+def _price_pow(n):
+    acc = 0.0
+    for i in range(n):
+        acc += math.pow(1.0 + i * 1e-9, 0.69)
+    return acc
+
+
+def price(f, n=5_000_000):
+    f(10)
+    t = time.perf_counter()
+    f(n)
+    return (time.perf_counter() - t) / n
+
+
+def transcendental_count(model, states):
+    """exp/log/pow calls of one bearing evaluation, averaged over ``states``.
+
+    Counted from the code paths (film_load.py, contact.py, bearing.py): per bearing
+    cos, sin, pow (A), log, exp, pow (h_max); per roller and residual evaluation
+    exp(v) + [log g when s < c_min] + (fast path: log d | slice sum: per loaded
+    slice log + exp (power fit) or 1 + ~3 + 1 (exact Lundberg), + log Q); one
+    exp for Q after a fast-path solve; the crowned start adds exp + log when
+    s < c_min.
+    """
+    p = model.kernel_params
+    c = model.params.bearing.contact
+    fast = c.crown == "flat" and c.load_deflection == "power_fit"
+    lund = c.load_deflection == "lundberg"
+    n_eval_slices = 1 if c.crown == "flat" else (c.slices + 1) // 2
+    per_slice = 5 if lund else 2
+    total = 0.0
+    for st in states:
+        tab = model.rollers_table(*st)
+        cnt = 6
+        for j in range(tab.shape[0]):
+            evals = tab[j, R_IT] + 1
+            s = 0.5 * (st[1] * math.cos(tab[j, 0]) + st[0] * math.sin(tab[j, 0]))
+            below = s < p[P_CROWN_MIN]
+            if fast:
+                cnt += evals * (2 + below) + 1
+            else:
+                cnt += evals * (1 + below + per_slice * n_eval_slices + 1) + 2 * below
+        total += cnt
+    return total / len(states), tab[:, R_Q]
+
+
+def warm_start():
+    code_model = (
+        "import time; t0 = time.perf_counter();"
+        "import numpy as np;"
+        "from tribosim.config import load_yaml;"
+        "from tribo_bearing_node.parameters import BearingParameters;"
+        "from tribo_bearing_node.bearing import BearingModel, evaluate_bearing;"
+        "m = BearingModel(BearingParameters.from_config(load_yaml()), 'lubricated');"
+        "out = np.empty(14);"
+        "evaluate_bearing(1e-7, 5e-7, 0.0, 0.01, 1300.0, 0.1, m.kernel_params,"
+        " m.kernel_crown, m.kernel_slice_x, out);"
+        "print(time.perf_counter() - t0)")
+    code_base = ("import time; t0 = time.perf_counter(); import numpy, numba, pydantic, yaml;"
+                 "print(time.perf_counter() - t0)")
+    res = {}
+    for name, code in (("model", code_model), ("baseline", code_base)):
+        subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)  # warm
+        times = []
+        for _ in range(3):
+            t = time.perf_counter()
+            inner = float(subprocess.run([sys.executable, "-c", code], check=True,
+                                         capture_output=True, text=True).stdout)
+            times.append((time.perf_counter() - t, inner))
+        res[name] = min(times)
+    return res
+
+
+def bench_variant(label, params, states):
+    model = BearingModel(params, "lubricated")
+    p, cr, sx = model.kernel_params, model.kernel_crown, model.kernel_slice_x
+    n = states.shape[0]
+    out_nb = np.empty((n, 2, OUT_LENGTH))
+    fused_loop(states[:2], p, cr, sx, out_nb[:2])                    # compile / load
+    best = math.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        fused_loop(states, p, cr, sx, out_nb)
+        best = min(best, time.perf_counter() - t)
+    us_nb = best / (2 * n) * 1e6
+
+    # provider path (Python validation + one kernel call per bearing)
+    m = min(n, 2000)
+    t = time.perf_counter()
+    for i in range(m):
+        kin = BearingKinematicsSample(i, i * DT, *[states[i, :, k].copy() for k in range(6)])
+        model.compute(kin)
+    us_py = (time.perf_counter() - t) / (2 * m) * 1e6
+
+    us_np = err = math.nan
+    if params.bearing.contact.load_deflection == "power_fit":
+        ref = NumpyBearing(params, "lubricated", cr)
+        nn = min(N_NUMPY, n)
+        out_np = np.empty((nn, 2, OUT_LENGTH))
+        with np.errstate(all="ignore"):
+            t = time.perf_counter()
+            for i in range(nn):
+                for b in range(2):
+                    out_np[i, b] = ref.evaluate(*states[i, b])
+            us_np = (time.perf_counter() - t) / (2 * nn) * 1e6
+        # agreement of force, stiffness, damping (relative to each block's magnitude)
+        err = 0.0
+        for sl in (slice(0, 2), slice(2, 6), slice(6, 10)):
+            a, b_ = out_nb[:nn, :, sl], out_np[:, :, sl]
+            err = max(err, float(np.max(np.abs(a - b_)) / np.max(np.abs(b_))))
+    its_nb = out_nb[:, :, 10]
+    sample = [tuple(states[i, 0]) for i in range(0, n, max(1, n // 50))]
+    n_tr, _ = transcendental_count(model, sample)
+    return dict(label=label, us_nb=us_nb, us_py=us_py, us_np=us_np, ratio=us_np / us_nb,
+                err=err, it_max=float(its_nb.max()), it_mean=float(its_nb.mean()),
+                n_tr=n_tr, conv=bool(np.all(out_nb[:, :, 11] == 1.0)))
+
+
+def main() -> int:
+    raw = load_yaml()
+    base = BearingParameters.from_config(raw)
+    contact = base.bearing.contact.model_dump()
+    variants = [
+        ("preset: flat, power fit", base),
+        ("circular crown 5 um, power fit",
+         base.replace("bearing", contact={**contact, "crown": "circular", "crown_drop": 5e-6})),
+        ("logarithmic crown 15 um, power fit",
+         base.replace("bearing", contact={**contact, "crown": "logarithmic",
+                                          "crown_drop": 15e-6})),
+        ("flat, exact Lundberg",
+         base.replace("bearing", contact={**contact, "load_deflection": "lundberg"})),
+        ("circular crown 5 um, exact Lundberg",
+         base.replace("bearing", contact={**contact, "crown": "circular", "crown_drop": 5e-6,
+                                          "load_deflection": "lundberg"})),
+    ]
+    states = trajectory(N_STEPS)
+    print("bearing kernel benchmark: 2 bearings x 17 rollers x 20 slices, lubricated, "
+          "film converged (tol 1e-8), race force + K + C")
+    print(f"states: {N_STEPS} steps of a vibrating shaft at 12,500 rpm (numba), "
+          f"{N_NUMPY} steps (NumPy)\n")
+    t_exp, t_log, t_pow = price(_price_exp), price(_price_log), price(_price_pow)
+    print(f"price of one call in numba: exp {t_exp * 1e9:.1f} ns, log {t_log * 1e9:.1f} ns, "
+          f"pow {t_pow * 1e9:.1f} ns\n")
+    rows = [bench_variant(lbl, prm, states) for lbl, prm in variants]
+    t_tr = 0.5 * (t_exp + t_log)
+    head = (f"{'variant':36s} {'numba us':>9s} {'compute us':>10s} {'NumPy us':>9s} "
+            f"{'ratio':>7s} {'max rel diff':>12s} {'film it max/mean':>16s} "
+            f"{'exp/log per eval':>16s} {'floor us':>8s}")
+    print(head)
+    print("-" * len(head))
+    for r in rows:
+        floor = r["n_tr"] * t_tr * 1e6
+        print(f"{r['label']:36s} {r['us_nb']:9.2f} {r['us_py']:10.2f} {r['us_np']:9.1f} "
+              f"{r['ratio']:7.0f} {r['err']:12.1e} {r['it_max']:7.0f} /{r['it_mean']:6.2f}  "
+              f"{r['n_tr']:16.0f} {floor:8.2f}")
+        assert r["conv"], f"{r['label']}: film iteration did not converge"
+        assert not r["err"] >= 1e-8, f"{r['label']}: numba and NumPy disagree ({r['err']:.2e})"
+    print("\n(us = microseconds per bearing evaluation; 'compute' = BearingModel.compute, "
+          "Python validation included;\n NumPy baseline: power fit only (nan for Lundberg); "
+          "floor = transcendental calls x their price,\n the part of the time no "
+          "reorganisation of the arithmetic removes)")
+    ws = warm_start()
+    add = ws["model"][0] - ws["baseline"][0]
+    print(f"\nwarm process start (numba cache populated): import + build model + first call "
+          f"{ws['model'][1]:.2f} s inside the process, {ws['model'][0]:.2f} s wall;\n"
+          f"python + numpy/numba/pydantic/yaml alone {ws['baseline'][0]:.2f} s wall: "
+          f"the bearing model adds {add:.2f} s")
+    pre = rows[0]
+    ok_ratio = pre["ratio"] >= 20.0
+    ok_time = pre["us_nb"] <= 10.0
+    print(f"\ntargets (preset): >= 20x NumPy: {'met' if ok_ratio else 'MISSED'} "
+          f"({pre['ratio']:.0f}x); <= 10 us per bearing: {'met' if ok_time else 'MISSED'} "
+          f"({pre['us_nb']:.2f} us); warm start adds < 1 s: "
+          f"{'met' if add < 1.0 else 'MISSED'} ({add:.2f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,317 @@
+"""Steps per second of the in-process co-simulation vs ROSS Newmark on the same shaft.
+
+Subject: the preset system (paper.yaml: lubricated bearings, both bearings, default
+mesh, 12,500 rpm, h = 5 us) run by ``tribosim.cosim.CoSimulation``
+  * fused path   -- one numba loop with the bearing kernel called directly;
+  * provider path -- the per-step protocol the ROS transport uses (Python objects
+                     per step, BearingModel.compute, Excitation.sample);
+  * Newton mode and the Craig-Bampton condensed model (fused) for reference.
+Baseline, same process: ROSS (ross-rotordynamics, benchmarks/requirements.txt)
+``Rotor.integrate_system`` -- its Newmark time response -- on the same stepped shaft
+(same nodes, diameters, material, pinion disk, Rayleigh coefficients) on *linear*
+bearings (the lubricated bearings' tangent stiffness and damping at the static
+operating point), driven by the same pinion forces, for the same number of steps.
+As a cross-check, our integrator runs the same linear-bearing problem and the two
+seat histories are compared.
+
+Then the profile: per-step cost of the parts of the fused step (bearing
+evaluation, shaft solve, recording) from jitted micro-loops, and a cProfile of the
+provider path.
+
+Run: .venv/bin/python benchmarks/bench_cosim.py [--steps N] [--ross-steps N]
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import cProfile
+import io
+import os
+import pstats
+import sys
+import time
+import warnings
+
+import numpy as np
+
+from tribosim.config import RPM, load_yaml
+from tribosim.cosim import CoSimulation
+
+
+def banner(text: str) -> None:
+    print(f"\n== {text} " + "=" * max(0, 74 - len(text)))
+
+
+def bench_paths(raw, n_steps: int, n_provider: int):
+    h = float(raw["simulation"]["time_step"])
+    out = {}
+    CoSimulation(raw).run(20 * h)                                  # compile / load caches
+    CoSimulation(raw).run(20 * h, path="provider")
+    for label, cfg, path, steps in (
+            ("fused (linearly implicit)", raw, "fused", n_steps),
+            ("provider path (ROS protocol)", raw, "provider", n_provider),
+            ("fused, Newton mode", {**raw, "integrator": {"mode": "newton",
+                                                          "newton_tolerance": 1e-9}},
+             "fused", n_steps // 2),
+            ("fused, Craig-Bampton (15 + 20 DOFs)",
+             {**raw, "integrator": {"reduction": "craig_bampton", "interior_modes": 20}},
+             "fused", n_steps)):
+        CoSimulation(cfg).run(20 * h, path=path)                   # warm this variant
+        cs = CoSimulation(cfg)
+        t0 = time.perf_counter()
+        res = cs.run(steps * h, path=path)
+        wall = time.perf_counter() - t0
+        tm = cs.driver.timing
+        out[label] = dict(steps=steps, wall=wall, loop=tm["loop"], init=tm["initialize"],
+                          exc=tm["excitation"], evals=float(np.mean(res.evaluations[1:])),
+                          ndof=cs.driver.system.n_dof)
+        print(f"{label:<38} {steps:>7} steps  total {wall:7.3f} s  "
+              f"({steps / wall:9.0f} steps/s)  loop only {steps / tm['loop']:9.0f} steps/s  "
+              f"[init {1e3 * tm['initialize']:.1f} ms, excitation {1e3 * tm['excitation']:.1f} ms, "
+              f"{out[label]['evals']:.2f} bearing calls/bearing/step, {out[label]['ndof']} DOFs]")
+    return out
+
+
+def ross_rotor(raw, Kb, Cb, rayleigh: bool = True):
+    """The same stepped shaft in ROSS, on linear bearings (Kb, Cb per bearing)."""
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()), \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import ross as rs
+    from shaft_dynamics_node.assembly import ShaftModel
+
+    model = ShaftModel.from_config(raw)
+    p = model.params
+    mat = rs.Material(name="bench_steel", rho=p.density, E=p.elastic_modulus,
+                      Poisson=p.poisson_ratio)
+    a, b = model.rayleigh if rayleigh else (0.0, 0.0)
+    shaft = [rs.ShaftElement(L=float(L), idl=0.0, odl=float(d), material=mat,
+                             shear_effects=True, rotary_inertia=True,
+                             gyroscopic=p.gyroscopic, shear_method_calc="cowper",
+                             alpha=a, beta=b)
+             for L, d in zip(model.mesh.element_length, model.mesh.element_diameter)]
+    dk = model.disk
+    disk = rs.DiskElement(n=model.mesh.pinion_node, m=dk.mass, Id=dk.diametral_inertia,
+                          Ip=dk.polar_inertia)
+    brgs = [rs.BearingElement(n=int(node), kxx=K[0, 0], kyy=K[1, 1], kxy=K[0, 1],
+                              kyx=K[1, 0], cxx=C[0, 0], cyy=C[1, 1], cxy=C[0, 1], cyx=C[1, 0])
+            for node, K, C in zip(model.mesh.bearing_nodes, Kb, Cb)]
+    return rs.Rotor(shaft, [disk], brgs), model, rs
+
+
+def bench_ross(raw, n_steps: int):
+    from excitation_node.excitation_model import Excitation
+    from shaft_dynamics_node.campbell import operating_point
+    from shaft_dynamics_node.cosim_driver import mean_excitation
+    from shaft_dynamics_node.integrator import ShaftIntegrator, StructuralSystem
+    from shaft_dynamics_node.parameters import IntegratorParameters
+    from shaft_dynamics_node.providers import LinearBearingProvider
+    from tribo_bearing_node.bearing import BearingModel
+    from tribo_bearing_node.parameters import BearingParameters
+
+    speed = float(raw["simulation"]["speed"])
+    h = float(raw["simulation"]["time_step"])
+    bm = BearingModel(BearingParameters.from_config(raw), "lubricated")
+    exc = Excitation.from_config(raw, speed=speed)
+    from shaft_dynamics_node.assembly import ShaftModel
+    shaft = ShaftModel.from_config(raw)
+    sol = operating_point(shaft, bm, mean_excitation(exc, speed), speed)
+    Kb, Cb = np.asarray(sol.forces.stiffness), np.asarray(sol.forces.damping)
+    rotor, model, rs = ross_rotor(raw, Kb, Cb)
+    nd = rotor.number_dof
+    t = np.arange(n_steps + 1) * h
+    ser = exc.evaluate(t)
+    F = np.zeros((t.size, rotor.ndof))
+    pn = model.mesh.pinion_node
+    F[:, nd * pn + 0] = ser.force_y
+    F[:, nd * pn + 1] = ser.force_z
+    # warm-up (ROSS jit-compiles its Newmark kernel without a cache)
+    with contextlib.redirect_stdout(io.StringIO()):
+        rotor.integrate_system(speed, F[:50], t[:50])
+        t0 = time.perf_counter()
+        _, yout = rotor.integrate_system(speed, F, t)
+        wall = time.perf_counter() - t0
+    # cross-check: the same linear problem in both codes from rest, without Rayleigh
+    # damping (ROSS damps the shaft elements only, not the disk) and at zero speed
+    # (ROSS always adds the disk's gyroscopic matrix), our initial acceleration set to
+    # zero as ROSS starts
+    rotor0, _, _ = ross_rotor(raw, Kb, Cb, rayleigh=False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        _, yout = rotor0.integrate_system(0.0, F, t)
+    full = StructuralSystem.from_shaft(shaft, speed)
+    sysm = StructuralSystem(full.mass, np.zeros_like(full.mass), full.stiffness, full.seat_dofs,
+                            full.excitation_dofs, np.zeros(full.n_dof))
+    integ = ShaftIntegrator(sysm, IntegratorParameters(), h, speed)
+    prov = LinearBearingProvider(Kb, Cb)
+    q0 = np.zeros(sysm.n_dof)
+    integ.initialize(q0, None, prov.compute(integ.initial_kinematics(q0)), exc.sample(0, 0.0))
+    integ.a[:] = 0.0
+    ours = np.zeros((t.size, 2))
+    for k in range(1, t.size):
+        integ.step(prov, exc)
+        ours[k] = integ.q[sysm.seat_dofs[0]]
+    b0 = model.mesh.bearing_nodes[0]
+    theirs = yout[:, [nd * b0 + 0, nd * b0 + 1]]
+    diff = np.abs(ours - theirs).max() / np.abs(theirs).max()
+    # and the undamped natural frequencies on the same bearing stiffness
+    from shaft_dynamics_node.modal import modal_analysis
+    rotor_k, _, _ = ross_rotor(raw, Kb, np.zeros_like(Cb), rayleigh=False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        m = rotor_k.run_modal(0.0, num_modes=40)
+    f_ross = np.sort(m.wn / (2 * np.pi))
+    f_ours = modal_analysis(shaft, Kb, n_modes=12)
+    bend = np.array([f for f, kd in zip(f_ours.frequencies, f_ours.kinds) if kd == "bending"])
+    match = [float(np.min(np.abs(f_ross - f) / f)) for f in bend]
+    return dict(steps=n_steps, wall=wall, ndof=rotor.ndof, diff=diff, kb=Kb[0],
+                bend=bend, match=max(match))
+
+
+def profile_parts(raw, n: int = 20000):
+    """Per-step cost of the parts of the fused step, from jitted micro-loops."""
+    from numba import njit
+
+    from shaft_dynamics_node.cosim_driver import CoSimDriver
+    from shaft_dynamics_node.history import HistoryBuffers, kernel_record
+    from shaft_dynamics_node.integrator import kernel_finish, kernel_start_step
+    from tribo_bearing_node.bearing import evaluate_bearing
+
+    @njit
+    def bearing_loop(n, kp, cr, sx, speed, h, y, z):
+        out = np.empty(14)
+        acc = 0.0
+        for k in range(n):
+            ang = speed * (k * h)
+            for _b in range(2):
+                evaluate_bearing(y + 1e-12 * (k % 5), z, 1e-4, -1e-4, speed, ang, kp, cr, sx, out)
+                acc += out[0]
+        return acc
+
+    @njit
+    def shaft_loop(n, GT, const, Wp, Ws, Pss, seat, coef, q, v, a, Fb, fprev, work, wK, wC,
+                   status, F, Kb, Cb, fexc):
+        for _k in range(n):
+            kernel_start_step(q, v, a, seat, coef, work, status)
+            kernel_finish(GT, const, Wp, Ws, Pss, seat, coef, q, v, a, Fb, fprev, fexc, F, Kb,
+                          Cb, work, wK, wC, status)
+        return q[0]
+
+    @njit
+    def record_loop(n, q, v, a, seat, pin, Fb, Kb, Cb, film, fexc, hs, ht, hseat, hf, hk, hc,
+                    hfilm, hp, he, hev):
+        for k in range(n):
+            kernel_record(k % hs.size, k, k * 1e-6, q, v, a, seat, pin, Fb, Kb, Cb, film, fexc,
+                          1, hs, ht, hseat, hf, hk, hc, hfilm, hp, he, hev)
+        return ht[0]
+
+    drv = CoSimDriver(raw, duration=1e-4)
+    bm = drv.local_bearing_model()
+    from excitation_node.excitation_model import Excitation
+    exc = Excitation.from_config(raw, speed=drv.speed)
+    drv.initialize(bm, exc)
+    integ, o = drv.integrator, drv.integrator.ops
+    qs = integ.q[o.seat.ravel()]
+    F = integ.bearing_force_flat.copy()
+    out = bm.evaluate(qs[0], qs[1], 0.0, 0.0, drv.speed, 0.0)
+    Kb = np.array([out[2:6].reshape(2, 2)] * 2)
+    Cb = np.array([out[6:10].reshape(2, 2)] * 2)
+    fexc = np.array([1213.0, 441.0, 41.0])
+    res = {}
+    for name, fn, args in (
+            ("2 x bearing evaluation (lubricated)", bearing_loop,
+             (bm.kernel_params, bm.kernel_crown, bm.kernel_slice_x, drv.speed, drv.time_step,
+              qs[0], qs[1])),
+            ("shaft step (predict + Woodbury solve + update)", shaft_loop,
+             (o.GT, o.const, o.Wp, o.Ws, o.Pss, o.seat, o.coef, integ.q.copy(), integ.v.copy(),
+              integ.a.copy(), F.copy(), integ.fprev.copy(), integ.work.copy(),
+              integ.work_K.copy(), integ.work_C.copy(), integ.status.copy(), F.copy(), Kb, Cb,
+              fexc))):
+        fn(10, *args)
+        t0 = time.perf_counter()
+        fn(n, *args)
+        res[name] = (time.perf_counter() - t0) / n
+    hb = HistoryBuffers.allocate(1000, 2, 1, 10)
+    film = np.zeros((2, 4))
+    rargs = (integ.q, integ.v, integ.a, o.seat, drv.system.excitation_dofs, F, Kb, Cb, film, fexc,
+             hb.step, hb.time, hb.seat, hb.force, hb.stiffness, hb.damping, hb.film, hb.pinion,
+             hb.excitation, hb.evaluations)
+    record_loop(10, *rargs)
+    t0 = time.perf_counter()
+    record_loop(n, *rargs)
+    res["record one output row"] = (time.perf_counter() - t0) / n
+    return res, integ.q.size
+
+
+def profile_provider(raw, n_steps: int = 3000):
+    cs = CoSimulation(raw)
+    cs.run(20 * cs.time_step, path="provider")
+    pr = cProfile.Profile()
+    pr.enable()
+    cs.run(n_steps * cs.time_step, path="provider")
+    pr.disable()
+    s = io.StringIO()
+    st = pstats.Stats(pr, stream=s)
+    st.sort_stats("tottime").print_stats(12)
+    lines = [ln for ln in s.getvalue().splitlines() if ln.strip()]
+    start = next(i for i, ln in enumerate(lines) if ln.lstrip().startswith("ncalls"))
+    return "\n".join(lines[start:start + 13])
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=40000, help="fused-path steps (default 40000)")
+    ap.add_argument("--provider-steps", type=int, default=10000)
+    ap.add_argument("--ross-steps", type=int, default=4000)
+    args = ap.parse_args()
+    raw = load_yaml()
+    sim = raw["simulation"]
+    print(f"machine: {os.cpu_count()} CPU(s), python {sys.version.split()[0]}, "
+          f"numpy {np.__version__}")
+    print(f"preset: {sim['model']} bearings, {float(sim['speed']) / RPM:.0f} rpm, "
+          f"h = {float(sim['time_step']) * 1e6:.1f} us, "
+          f"{raw['shaft']['elements_per_half_span']} elements per half span")
+
+    banner("in-process co-simulation (this project)")
+    ours = bench_paths(raw, args.steps, args.provider_steps)
+
+    banner("ROSS Newmark, same shaft, linear bearings")
+    try:
+        import importlib.metadata as md
+        ross_version = md.version("ross-rotordynamics")
+        r = bench_ross(raw, args.ross_steps)
+    except ImportError as exc:
+        print(f"ROSS not available ({exc}); pip install -r benchmarks/requirements.txt")
+        r = None
+    if r is not None:
+        print(f"ROSS {ross_version}: {r['steps']} steps in {r['wall']:.3f} s "
+              f"({r['steps'] / r['wall']:.0f} steps/s, {r['ndof']} DOFs)")
+        print(f"cross-check on the same linear bearings (K_b = {r['kb'][0, 0]:.4g} N/m): "
+              f"bending frequencies {np.round(r['bend'], 1).tolist()} Hz, ROSS's within "
+              f"{r['match']:.1e} (relative); seat-0 history from rest, max difference "
+              f"{r['diff']:.1e} of the peak")
+        banner("ratios (per step)")
+        t_ross = r["wall"] / r["steps"]
+        for label, d in ours.items():
+            t = d["wall"] / d["steps"]
+            print(f"{label:<38} {1e6 * t:8.2f} us/step   {t_ross / t:7.1f} x faster than ROSS "
+                  f"({1e6 * t_ross:.1f} us/step)")
+        fused = ours["fused (linearly implicit)"]
+        sps = fused["steps"] / fused["wall"]
+        print(f"target >= 5x ROSS: {'met' if t_ross * sps >= 5 else 'NOT met'}; "
+              f"target >= 20,000 steps/s: {'met' if sps >= 20000 else 'NOT met'} "
+              f"({sps:.0f} steps/s)")
+
+    banner("profile: fused step, per part (jitted micro-loops)")
+    parts, n = profile_parts(raw)
+    total = sum(parts.values())
+    for k, v in parts.items():
+        print(f"  {k:<48} {1e6 * v:7.2f} us  ({100 * v / total:4.1f} %)")
+    fused = ours["fused (linearly implicit)"]
+    print(f"  {'sum of parts':<48} {1e6 * total:7.2f} us; measured fused loop "
+          f"{1e6 * fused['loop'] / fused['steps']:.2f} us/step ({n} DOFs)")
+    banner("profile: provider path (cProfile, top 12 by own time)")
+    print(profile_provider(raw))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,417 @@
+"""One co-simulation run of the shaft with bearing and excitation providers.
+
+:class:`CoSimDriver` holds what both transports share: the shaft model (full or
+Craig-Bampton), the integrator, the initial state, the per-step loop and the
+time-history buffers. The in-process co-simulation (``tribosim.cosim``) drives it
+with the bearing model and the excitation model directly -- through the providers
+(:meth:`CoSimDriver.run`) or the fused numba loop (:meth:`CoSimDriver.run_fused`),
+bit-identical -- and the ROS shaft node drives :meth:`CoSimDriver.run` with
+ROS-backed providers. Nothing here imports ROS (``roller_message`` imports the
+message types only when the ROS node calls it).
+
+Per step n -> n+1 (t = (n+1) h):
+  1. excitation = excitation_provider.sample(n+1, t);
+  2. kin = integrator.begin_step()             (Newmark predictor at the seats);
+  3. forces = bearing_provider.compute(kin, want_rollers on roller steps);
+  4. integrator.finish_step(excitation, forces) (Woodbury solve, update) -- in the
+     Newton mode 3-4 repeat until converged;
+  5. record; after_step(n+1, t, forces).
+
+Initial state (``integrator.initial_state``): ``static`` -- the static equilibrium
+under the weight and the mean excitation (mean over one shaft revolution), solved
+with a local bearing model (so a ROS run does not send the Newton iterations over
+the wire), at shaft angle 0; ``rest`` -- undeformed. Then one evaluation of the
+run's bearing provider at the initial state (step 0) gives a consistent initial
+acceleration.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from tribo_bearing_node.interface import BearingForceProvider, BearingForcesSample
+
+from .assembly import ShaftModel
+from .condensation import craig_bampton
+from .history import HistoryBuffers, kernel_record
+from .integrator import (
+    _W_EQ,
+    _W_EV,
+    S_ITER,
+    ShaftIntegrator,
+    StructuralSystem,
+    step_count,
+)
+from .parameters import IntegratorParameters, RunParameters, ShaftParameters
+from .static import StaticSolution, static_equilibrium
+
+#: Samples per shaft revolution for the mean excitation.
+MEAN_SAMPLES = 720
+
+
+def mean_excitation(excitation, speed: float, samples: int = MEAN_SAMPLES) -> np.ndarray:
+    """Mean [force_y, force_z, torque_x] over one shaft revolution (N, N, N m).
+
+    Uniform samples over a period average every harmonic of order < ``samples``
+    exactly (the mesh and ripple orders are integers per revolution). Uses
+    ``excitation.evaluate(t)`` when available, else ``sample(0, t)`` per time.
+    """
+    period = 2.0 * math.pi / speed
+    t = np.arange(samples) * (period / samples)
+    if hasattr(excitation, "evaluate"):
+        s = excitation.evaluate(t)
+        return np.array([np.mean(s.force_y), np.mean(s.force_z), np.mean(s.torque_x)])
+    vals = np.array([[e.force_y, e.force_z, e.torque_x]
+                     for e in (excitation.sample(0, float(ti)) for ti in t)])
+    return vals.mean(axis=0)
+
+
+class CoSimDriver:
+    """Shaft, integrator and recorder of one run (see the module notes).
+
+    Parameters
+    ----------
+    raw : dict
+        Configuration sections (``shaft``, ``gear``, ``simulation``, ``integrator``;
+        ``bearing``/``solids``/``lubricant``/``film_solver`` for the local bearing
+        model of the static solve; ``motor``/``gear`` for the mean excitation).
+    model : {"dry", "lubricated"}, optional
+        Default ``simulation.model``.
+    speed, time_step, duration : float, optional
+        Overrides of ``simulation.*`` (rad/s, s, s).
+    integrator : IntegratorParameters, optional
+        Default from section ``integrator``.
+    """
+
+    def __init__(self, raw: dict[str, Any], model: str | None = None, *,
+                 speed: float | None = None, time_step: float | None = None,
+                 duration: float | None = None,
+                 integrator: IntegratorParameters | None = None):
+        self.raw = raw
+        self.run_params = RunParameters.from_config(raw, model=model, speed=speed,
+                                                    time_step=time_step, duration=duration)
+        self.model = self.run_params.model
+        self.speed = self.run_params.speed
+        self.time_step = self.run_params.time_step
+        self.duration = self.run_params.duration
+        self.n_steps = step_count(self.duration, self.time_step)
+        self.roller_decimation = self.run_params.roller_decimation
+        self.shaft_params = ShaftParameters.from_config(raw)
+        self.integ_params = integrator or IntegratorParameters.from_config(raw)
+        self.shaft = ShaftModel.from_parameters(self.shaft_params)
+        self.structure = (craig_bampton(self.shaft, self.integ_params.interior_modes)
+                          if self.integ_params.reduction == "craig_bampton" else self.shaft)
+        self.system = StructuralSystem.from_shaft(self.structure, self.speed)
+        self.integrator = ShaftIntegrator(self.system, self.integ_params, self.time_step,
+                                          self.speed)
+        nb = self.system.n_bearings
+        if self.integ_params.tracked_bearing >= nb:
+            raise ValueError(f"integrator.tracked_bearing = {self.integ_params.tracked_bearing}"
+                             f": expected 0..{nb - 1}")
+        self.history: HistoryBuffers | None = None
+        self.static_solution: StaticSolution | None = None
+        self.not_converged_steps = 0
+        self.wall_time = 0.0
+        #: wall-time breakdown of the last run, s: excitation (fused: precompute),
+        #: initialize (static solve + step 0), loop
+        self.timing: dict[str, float] = {}
+        self._local_bearing = None
+        self._film = np.zeros((self.n_bearings, 4))
+        self._mean_exc: np.ndarray | None = None
+
+    # -- building blocks --------------------------------------------------------------
+    @property
+    def n_bearings(self) -> int:
+        return self.system.n_bearings
+
+    def local_bearing_model(self):
+        """In-process :class:`tribo_bearing_node.bearing.BearingModel` of this run."""
+        if self._local_bearing is None:
+            from tribo_bearing_node.bearing import BearingModel
+            from tribo_bearing_node.parameters import BearingParameters
+
+            self._local_bearing = BearingModel(BearingParameters.from_config(self.raw),
+                                               self.model)
+        return self._local_bearing
+
+    def mean_excitation(self, excitation=None) -> np.ndarray:
+        """Mean [F_y, F_z, M_x] of ``excitation`` (default: the configured model)."""
+        if excitation is not None:
+            return mean_excitation(excitation, self.speed)
+        if self._mean_exc is None:
+            from excitation_node.excitation_model import Excitation
+
+            self._mean_exc = mean_excitation(Excitation.from_config(self.raw, speed=self.speed),
+                                             self.speed)
+        return self._mean_exc
+
+    def static_load(self, mean_exc: np.ndarray) -> np.ndarray:
+        """Weight + mean excitation as a load vector, N."""
+        return self.system.constant_load + self.system.excitation_load(*mean_exc)
+
+    def initial_state(self, static_bearings: BearingForceProvider | None = None,
+                      mean_exc: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(q0, v0) per ``integrator.initial_state`` (m / rad, m/s / rad/s)."""
+        n = self.system.n_dof
+        if self.integ_params.initial_state == "rest":
+            return np.zeros(n), np.zeros(n)
+        load = self.static_load(self.mean_excitation() if mean_exc is None else mean_exc)
+        provider = static_bearings or self.local_bearing_model()
+        integ = self.integrator
+
+        def kin(qs, vs):
+            return integ.kinematics(0, qs, vs)
+
+        self.static_solution = static_equilibrium(self.system, load, provider, self.speed,
+                                                  integ.angle_of(0.0), make_kinematics=kin)
+        return self.static_solution.q.copy(), np.zeros(n)
+
+    def allocate(self) -> HistoryBuffers:
+        return HistoryBuffers.allocate(self.n_steps, self.n_bearings,
+                                       self.integ_params.output_decimation,
+                                       self.roller_decimation)
+
+    def initialize(self, bearings: BearingForceProvider, excitation,
+                   static_bearings: BearingForceProvider | None = None,
+                   mean_exc: np.ndarray | None = None,
+                   q0: np.ndarray | None = None, v0: np.ndarray | None = None) -> BearingForcesSample:
+        """Initial state, its bearing evaluation (step 0) and history row 0."""
+        if q0 is None:
+            q0, v0 = self.initial_state(static_bearings, mean_exc)
+        integ = self.integrator
+        forces0 = bearings.compute(integ.initial_kinematics(q0, v0))
+        exc0 = excitation.sample(0, integ.time_of(0))
+        integ.initialize(q0, v0, forces0, exc0)
+        self.history = self.allocate()
+        self._record(0, forces0, np.array([exc0.force_y, exc0.force_z, exc0.torque_x]))
+        self.not_converged_steps = 0
+        return forces0
+
+    def _record(self, step: int, forces: BearingForcesSample, fexc: np.ndarray) -> None:
+        hb = self.history
+        integ = self.integrator
+        film = self._film
+        film[:, 0] = forces.film_iterations          # int -> float, as the fused loop
+        film[:, 1] = forces.film_converged           # bool -> 1.0 / 0.0
+        film[:, 2] = forces.min_film_thickness
+        film[:, 3] = forces.max_contact_force
+        kernel_record(hb.n_out, step, integ.time_of(step), integ.q, integ.v, integ.a,
+                      integ.ops.seat, self.system.excitation_dofs, integ.bearing_force_flat,
+                      np.ascontiguousarray(forces.stiffness, dtype=float),
+                      np.ascontiguousarray(forces.damping, dtype=float), film, fexc,
+                      int(integ.status[S_ITER]), hb.step, hb.time, hb.seat, hb.force,
+                      hb.stiffness, hb.damping, hb.film, hb.pinion, hb.excitation,
+                      hb.evaluations)
+        hb.n_out += 1
+
+    # -- provider path ----------------------------------------------------------------
+    def run(self, bearings: BearingForceProvider, excitation,
+            after_step: Callable[[int, float, BearingForcesSample], None] | None = None,
+            progress: bool = False, static_bearings: BearingForceProvider | None = None,
+            mean_exc: np.ndarray | None = None, initialize: bool = True) -> HistoryBuffers:
+        """Run all steps with the providers (the transport-independent path).
+
+        Parameters
+        ----------
+        bearings : BearingForceProvider
+        excitation : ExcitationProvider
+            ``sample(step, time)``.
+        after_step : callable (step, time, forces), optional
+            Called after every committed step (the ROS node publishes /clock here).
+        progress : bool
+            tqdm progress bar.
+        static_bearings, mean_exc
+            For the static initial state (defaults: local bearing model, configured
+            excitation's mean).
+        initialize : bool
+            False to continue from the current state (history must exist).
+
+        Returns
+        -------
+        HistoryBuffers
+            Trimmed to the filled rows.
+        """
+        t0 = _time.perf_counter()
+        if initialize or self.history is None:
+            self.initialize(bearings, excitation, static_bearings, mean_exc)
+        t1 = _time.perf_counter()
+        integ = self.integrator
+        hb = self.history
+        out_dec = self.integ_params.output_decimation
+        rdec = self.roller_decimation
+        tb, tr = self.integ_params.tracked_bearing, self.integ_params.tracked_roller
+        m = 2 * self.n_bearings
+        bar = _progress(progress, self.n_steps - integ.step_index)
+        fexc = np.empty(3)
+        while integ.step_index < self.n_steps:
+            n1 = integ.step_index + 1
+            t = integ.time_of(n1)
+            exc = excitation.sample(n1, t)
+            want = n1 % rdec == 0
+            kin = integ.begin_step()
+            while True:
+                forces = bearings.compute(kin, want)
+                last = kin
+                kin = integ.finish_step(exc, forces)
+                if kin is None:
+                    break
+            if want:
+                r = hb.n_roller
+                hb.roller_step[r] = n1
+                qe, ve = integ.work[_W_EQ, :m], integ.work[_W_EV, :m]
+                hb.roller_kin[r, :, 0] = qe[0::2]
+                hb.roller_kin[r, :, 1] = qe[1::2]
+                hb.roller_kin[r, :, 2] = ve[0::2]
+                hb.roller_kin[r, :, 3] = ve[1::2]
+                hb.roller_kin[r, :, 4] = last.shaft_angle
+                rs = forces.rollers[tb] if forces.rollers else None
+                if rs is not None:
+                    hb.roller[r] = [rs.angle[tr], rs.contact_force[tr], rs.film_thickness[tr],
+                                    rs.deformation[tr], rs.contact_stiffness[tr],
+                                    rs.film_stiffness[tr], rs.lambda_ratio[tr]]
+                else:
+                    hb.roller[r] = np.nan
+                hb.n_roller = r + 1
+            if n1 % out_dec == 0:
+                fexc[:] = (exc.force_y, exc.force_z, exc.torque_x)
+                self._record(n1, forces, fexc)
+            if after_step is not None:
+                after_step(n1, t, forces)
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+        self._count_not_converged()
+        t2 = _time.perf_counter()
+        self.wall_time = t2 - t0
+        self.timing = {"excitation": 0.0, "initialize": t1 - t0, "loop": t2 - t1}
+        return hb.trimmed()
+
+    # -- fused path -------------------------------------------------------------------
+    def run_fused(self, bearing_model=None, excitation=None, progress: bool = False,
+                  chunk: int = 4000, mean_exc: np.ndarray | None = None) -> HistoryBuffers:
+        """Run all steps in the fused numba loop (bit-identical to :meth:`run` with the
+        same ``BearingModel`` and excitation model as providers).
+
+        Parameters
+        ----------
+        bearing_model : tribo_bearing_node.bearing.BearingModel, optional
+            Default: the local model of this run.
+        excitation : excitation model with ``evaluate(t)`` and ``sample(step, t)``,
+            optional (default: ``Excitation.from_config`` at the run's speed).
+        chunk : int
+            Steps per call of the numba loop (progress granularity).
+        """
+        from .fused import run_fused
+
+        t0 = _time.perf_counter()
+        bm = bearing_model or self.local_bearing_model()
+        if excitation is None:
+            from excitation_node.excitation_model import Excitation
+
+            excitation = Excitation.from_config(self.raw, speed=self.speed)
+        integ = self.integrator
+        steps = np.arange(self.n_steps + 1)
+        ser = excitation.evaluate(steps * self.time_step, steps)
+        exc = np.ascontiguousarray(np.column_stack([ser.force_y, ser.force_z, ser.torque_x]))
+        t1 = _time.perf_counter()
+        self.initialize(bm, excitation, bm, mean_exc)
+        t2 = _time.perf_counter()
+        hb = self.history
+        ints = np.array([self.integ_params.output_decimation, self.roller_decimation,
+                         self.integ_params.tracked_bearing, self.integ_params.tracked_roller,
+                         hb.n_out, hb.n_roller], dtype=np.int64)
+        o = integ.ops
+        bar = _progress(progress, self.n_steps)
+        while integ.step_index < self.n_steps:
+            n = min(chunk, self.n_steps - integ.step_index)
+            run_fused(integ.step_index, n, integ.speed, integ.angle_offset, o.GT, o.const, o.Wp,
+                      o.Ws, o.Pss, o.seat, self.system.excitation_dofs, o.coef, integ.q,
+                      integ.v, integ.a, integ.bearing_force_flat, integ.fprev, integ.work,
+                      integ.work_K, integ.work_C, integ.status, bm.kernel_params,
+                      bm.kernel_crown, bm.kernel_slice_x, exc, ints, hb.step, hb.time, hb.seat,
+                      hb.force, hb.stiffness, hb.damping, hb.film, hb.pinion, hb.excitation,
+                      hb.evaluations, hb.roller_step, hb.roller_kin, hb.roller)
+            integ.step_index += n
+            if bar is not None:
+                bar.update(n)
+        if bar is not None:
+            bar.close()
+        hb.n_out, hb.n_roller = int(ints[4]), int(ints[5])
+        self._count_not_converged()
+        t3 = _time.perf_counter()
+        self.wall_time = t3 - t0
+        self.timing = {"excitation": t1 - t0, "initialize": t2 - t1, "loop": t3 - t2}
+        return hb.trimmed()
+
+    def _count_not_converged(self) -> None:
+        """Recorded steps whose last evaluation had a film iteration at its cap."""
+        hb = self.history
+        self.not_converged_steps = int(np.sum(np.any(hb.film[:hb.n_out, :, 1] == 0.0, axis=1)))
+
+    # -- output -----------------------------------------------------------------------
+    def metadata(self) -> dict[str, Any]:
+        """Run description (SI)."""
+        am, af, beta, gamma = self.integ_params.coefficients()
+        return dict(model=self.model, speed=self.speed, time_step=self.time_step,
+                    duration=self.duration, n_steps=self.n_steps,
+                    scheme=self.integ_params.scheme, mode=self.integ_params.mode,
+                    alpha_m=am, alpha_f=af, beta=beta, gamma=gamma,
+                    reduction=self.integ_params.reduction, n_dof=self.system.n_dof,
+                    n_bearings=self.n_bearings,
+                    tracked_bearing=self.integ_params.tracked_bearing,
+                    tracked_roller=self.integ_params.tracked_roller,
+                    output_decimation=self.integ_params.output_decimation,
+                    roller_decimation=self.roller_decimation,
+                    newton_failures=self.integrator.newton_failures,
+                    film_not_converged_steps=self.not_converged_steps,
+                    wall_time=self.wall_time,
+                    **{f"wall_time_{k}": v for k, v in self.timing.items()})
+
+    def save(self, path: str | Path) -> Path:
+        """Write the history and metadata to an ``.npz`` file (see ``tribosim.cosim_result``)."""
+        if self.history is None:
+            raise RuntimeError("nothing to save: run() first")
+        h = self.history.trimmed()
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        meta = self.metadata()
+        np.savez(path, step=h.step, time=h.time, seat=h.seat, force=h.force,
+                 stiffness=h.stiffness, damping=h.damping, film=h.film, pinion=h.pinion,
+                 excitation=h.excitation, evaluations=h.evaluations, roller_step=h.roller_step,
+                 roller_kin=h.roller_kin, roller=h.roller,
+                 **{f"meta_{k}": np.asarray(v) for k, v in meta.items()})
+        return path
+
+    def roller_message(self, step: int, forces: BearingForcesSample):
+        """``tribo_interfaces/msg/RollerStatesStamped`` of a step's roller states.
+
+        The only ROS-facing helper here, for the ROS shaft node; the message types
+        are imported when called, never at module import.
+        """
+        from tribo_bearing_node.conversions import roller_states_to_msg, stamp_from_time
+        from tribo_interfaces.msg import RollerStatesStamped
+
+        msg = RollerStatesStamped()
+        msg.header.stamp = stamp_from_time(self.integrator.time_of(step))
+        msg.header.frame_id = "shaft"
+        msg.step = int(step)
+        msg.bearings = [roller_states_to_msg(r) for r in (forces.rollers or [])]
+        return msg
+
+
+def build_driver(raw: dict[str, Any], model: str | None = None, **kwargs: Any) -> CoSimDriver:
+    """The driver of a run (what the ROS shaft node calls)."""
+    return CoSimDriver(raw, model, **kwargs)
+
+
+def _progress(enabled: bool, total: int):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="step", mininterval=0.5)

@@ -1,0 +1,128 @@
+"""The fused in-process co-simulation loop: shaft integrator + bearing kernels in one
+numba function.
+
+Per step it performs exactly the sequence of the per-step provider path
+(:class:`.integrator.ShaftIntegrator` with a :class:`tribo_bearing_node.bearing.
+BearingModel` provider and an excitation provider), calling the same kernels
+(``kernel_start_step``, ``evaluate_bearing`` per bearing, ``kernel_finish``,
+``kernel_record``) with the same inputs:
+
+* time t = step * h, shaft angle = speed * t + angle_offset (the expressions of
+  ``ShaftIntegrator.time_of``/``angle_of``);
+* the excitation at every step precomputed by the excitation model's ``evaluate``
+  (bit-identical to its per-step ``sample``);
+* the tracked roller's state from ``evaluate_rollers`` (what ``BearingModel.
+  compute(..., want_rollers=True)`` returns) at the last evaluation of every
+  ``roller_decimation``-th step.
+
+So both paths produce bit-identical histories (tested). Only the Python overhead
+per step is gone.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+import tribo_bearing_node
+from tribo_bearing_node.bearing import evaluate_bearing, evaluate_rollers
+
+from . import history as _history
+from . import integrator as _integrator
+from ._numba_deps import invalidate_if_changed
+from .history import kernel_record
+from .integrator import _W_EQ, _W_EV, S_ITER, kernel_finish, kernel_start_step
+
+# indices of the ``ints`` control vector
+I_OUT_DEC, I_ROLLER_DEC, I_TRACKED_BEARING, I_TRACKED_ROLLER, I_ROW, I_ROLLER_ROW = range(6)
+
+
+@njit(cache=True)
+def run_fused(step_first, n_steps, speed, angle_offset, GT, const, Wp, Ws, Pss, seat, pin,
+              coef, q, v, a, Fb, fprev, work, work_K, work_C, status, kp, crown, sx, exc,
+              ints, h_step, h_time, h_seat, h_force, h_stiff, h_damp, h_film, h_pin, h_exc,
+              h_evals, r_step, r_kin, r_roll):
+    """Advance ``n_steps`` steps from step ``step_first`` (the current state's index).
+
+    Parameters
+    ----------
+    exc : ndarray (n_total + 1, 3)
+        [force_y, force_z, torque_x] at every step index (row = step).
+    ints : ndarray int (6,)
+        output decimation, roller decimation, tracked bearing, tracked roller, next
+        output row, next roller row (the last two are updated).
+    Remaining arrays: see :func:`.integrator.kernel_finish` and
+    :func:`.history.kernel_record`.
+    """
+    nb = seat.shape[0]
+    m = 2 * nb
+    h = coef[0]
+    out = np.empty(14)
+    F = np.empty(m)
+    Kb = np.empty((nb, 2, 2))
+    Cb = np.empty((nb, 2, 2))
+    film = np.empty((nb, 4))
+    fexc = np.empty(3)
+    nz = int(kp[2])
+    table = np.empty((nz, 11))
+    out_dec = ints[I_OUT_DEC]
+    roller_dec = ints[I_ROLLER_DEC]
+    tb = ints[I_TRACKED_BEARING]
+    tr = ints[I_TRACKED_ROLLER]
+    for s in range(n_steps):
+        n1 = step_first + s + 1
+        t = n1 * h
+        angle = speed * t + angle_offset
+        for k in range(3):
+            fexc[k] = exc[n1, k]
+        kernel_start_step(q, v, a, seat, coef, work, status)
+        while True:
+            for b in range(nb):
+                evaluate_bearing(work[_W_EQ, 2 * b], work[_W_EQ, 2 * b + 1],
+                                 work[_W_EV, 2 * b], work[_W_EV, 2 * b + 1], speed, angle,
+                                 kp, crown, sx, out)
+                F[2 * b] = out[0]
+                F[2 * b + 1] = out[1]
+                Kb[b, 0, 0] = out[2]
+                Kb[b, 0, 1] = out[3]
+                Kb[b, 1, 0] = out[4]
+                Kb[b, 1, 1] = out[5]
+                Cb[b, 0, 0] = out[6]
+                Cb[b, 0, 1] = out[7]
+                Cb[b, 1, 0] = out[8]
+                Cb[b, 1, 1] = out[9]
+                film[b, 0] = float(int(out[10]))
+                film[b, 1] = 1.0 if out[11] == 1.0 else 0.0
+                film[b, 2] = out[12]
+                film[b, 3] = out[13]
+            done = kernel_finish(GT, const, Wp, Ws, Pss, seat, coef, q, v, a, Fb, fprev, fexc,
+                                 F, Kb, Cb, work, work_K, work_C, status)
+            if done == 0:
+                break
+        if n1 % roller_dec == 0:
+            row = ints[I_ROLLER_ROW]
+            r_step[row] = n1
+            for b in range(nb):
+                r_kin[row, b, 0] = work[_W_EQ, 2 * b]
+                r_kin[row, b, 1] = work[_W_EQ, 2 * b + 1]
+                r_kin[row, b, 2] = work[_W_EV, 2 * b]
+                r_kin[row, b, 3] = work[_W_EV, 2 * b + 1]
+                r_kin[row, b, 4] = angle
+            evaluate_rollers(work[_W_EQ, 2 * tb], work[_W_EQ, 2 * tb + 1], work[_W_EV, 2 * tb],
+                             work[_W_EV, 2 * tb + 1], speed, angle, kp, crown, sx, table)
+            for c in range(7):
+                r_roll[row, c] = table[tr, c]
+            ints[I_ROLLER_ROW] = row + 1
+        if n1 % out_dec == 0:
+            row = ints[I_ROW]
+            kernel_record(row, n1, t, q, v, a, seat, pin, Fb, Kb, Cb, film, fexc, status[S_ITER],
+                          h_step, h_time, h_seat, h_force, h_stiff, h_damp, h_film, h_pin,
+                          h_exc, h_evals)
+            ints[I_ROW] = row + 1
+
+
+# the loop inlines the bearing kernels and the integrator/recorder kernels: rebuild
+# its cache when any of their sources changes (numba only tracks this file)
+invalidate_if_changed(run_fused, [*Path(tribo_bearing_node.__file__).parent.glob("*.py"),
+                                  Path(_integrator.__file__), Path(_history.__file__)])

@@ -1,0 +1,407 @@
+"""Race force of a lubricated (or dry) cylindrical roller bearing and its analytic
+tangent stiffness and damping matrices (DESIGN.md 2.1, 2.3-2.7).
+
+Kernel contract (``evaluate_bearing``, numba ``njit(cache=True)``)
+-----------------------------------------------------------------
+::
+
+    out = np.empty(14)
+    evaluate_bearing(y, z, ydot, zdot, speed, angle,
+                     model.kernel_params, model.kernel_crown, model.kernel_slice_x, out)
+    # out = [Fy, Fz, Kyy, Kyz, Kzy, Kzz, Cyy, Cyz, Czy, Czz,
+    #        film_iterations, converged (1.0/0.0), min_film_thickness, max_contact_force]
+
+Inputs: inner-race centre displacement y, z (m) and velocity ydot, zdot (m/s),
+shaft speed (rad/s, >= 0; the kernel uses its magnitude for the film) and shaft
+angle (rad). Outputs in N, N/m, N s/m, -, -, m, N, with K = -dF/d(y, z) and
+C = -dF/d(ydot, zdot). ``film_iterations`` is the largest Newton count over the
+rollers, ``converged`` is 1.0 when every roller met the tolerance. The kernel
+does not allocate and does not validate: :class:`BearingModel` does.
+``kernel_slice_x`` (slice centres) is part of the contract for a future tilt
+degree of freedom; at zero tilt the race force does not depend on it.
+
+Model, per roller j (Z rollers)
+------------------------------
+theta_j = theta_0 + angle (1 - D/d_m)/2 + 2 pi j/Z  (from +z towards +y)
+a_j = z cos theta_j + y sin theta_j,  adot_j = zdot cos theta_j + ydot sin theta_j
+s_j = a_j/2 - C,  delta_j = s_j + h_j,  Q_j = F(delta_j),  h_j = A Q_j^-0.1
+(film_load.py; dry model h = 0), contact damping F_d,j = f_damp k_a,j adot_j
+(damping.py), roller force P_j = max(Q_j + F_d,j, 0), and the race force on
+the shaft
+
+    F_y = -sum_j P_j sin theta_j,   F_z = -sum_j P_j cos theta_j .
+
+Tangents: with k_a = dQ/da = (K_c/2)/(1 - K_c h'), the exact implicit derivative
+of the film-load fixed point (film feedback included), and
+d2Q/da2 = (K_c' d'^2 + K_c h'' k_a^2)/(1 - K_c h'), d' = 1/(2(1 - K_c h')),
+the roller force derivatives are dP/da = k_a + f_damp (d2Q/da2) adot and
+dP/d(adot) = f_damp k_a (zero where P is clipped), so
+
+    K = sum_j dP_j/da [[s s, s c], [c s, c c]],  C = sum_j dP_j/d(adot) [[s s, s c], [c s, c c]]
+
+(s = sin theta_j, c = cos theta_j); both are symmetric. They are the exact
+derivatives of what the kernel returns, checked against central differences in
+the tests (kinks only where a slice or roller separates, where the film law is
+capped by the ``separate`` rule, or where P is clipped).
+
+Compilation: ``njit(cache=True, error_model="numpy")`` throughout (no Python
+exception checks on divisions; the denominators are nonzero on every path, and
+the property tests check that every output is finite), no ``fastmath`` (it
+would let LLVM reassociate and drop the NaN/inf semantics for a few percent:
+the time is in exp/log and divisions), the per-roller functions inlined at
+numba-IR level (``inline="always"``) so that array arguments cost no reference
+counting.
+
+numba cache note: ``cache=True`` keys on this file; after editing a callee in
+another module (contact.py, film_load.py, ...) delete ``__pycache__/*.nbi`` /
+``*.nbc`` of this package, numba does not track cross-module dependencies.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .damping import roller_damping
+from .film import DT_EXP_W
+from .film_load import film_context, solve_film_load
+from .interface import (STATUS_NOT_CONVERGED, STATUS_OK, BearingForcesSample,
+                        BearingKinematicsSample, RollerStatesSample)
+from .kernel_layout import (MODEL_CODES, P_CAGE_RATIO, P_CLEARANCE, P_DAMPING,
+                            P_ROUGHNESS, P_THETA0, P_TRIG, P_Z, pack_kernel_params)
+from .parameters import BearingParameters
+
+#: Length of the kernel output vector and the meaning of its entries.
+OUT_LENGTH = 14
+OUT_FIELDS = ("Fy", "Fz", "Kyy", "Kyz", "Kzy", "Kzz", "Cyy", "Cyz", "Czy", "Czz",
+              "film_iterations", "converged", "min_film_thickness", "max_contact_force")
+
+#: Columns of the per-roller table filled by :func:`evaluate_rollers`.
+ROLLER_COLUMNS = ("angle", "contact_force", "film_thickness", "deformation",
+                  "contact_stiffness", "film_stiffness", "lambda_ratio",
+                  "roller_force", "approach_stiffness", "iterations", "converged")
+R_ANGLE, R_Q, R_H, R_DELTA, R_KC, R_KEHL, R_LAMBDA, R_P, R_KA, R_IT, R_CONV = range(11)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def roller_state(a: float, adot: float, ctx: tuple[float, float, float, float, float],
+                 p: np.ndarray, crown: np.ndarray):
+    """One roller: film-load solution, roller force and its derivatives.
+
+    Parameters
+    ----------
+    a, adot : float
+        Race approach at the roller (m) and its rate (m/s).
+    ctx : tuple
+        ``film_load.film_context`` at the shaft speed (film coefficient etc.).
+    p, crown : ndarray
+        Kernel parameter vector and crown drops.
+
+    Returns
+    -------
+    force : float
+        Roller force P = max(Q + F_d, 0), N.
+    dforce_da : float
+        dP/da, N/m.
+    dforce_dadot : float
+        dP/d(adot), N s/m.
+    q, delta, h, k : float
+        Contact force (N), deformation (m), film (m), K_c (N/m).
+    ka : float
+        dQ/da, N/m.
+    iterations : int
+    converged : bool
+    """
+    s = 0.5 * a - p[P_CLEARANCE]
+    q, delta, h, k, dk, h1, h2, it, conv = solve_film_load(s, ctx, p, crown)
+    inv_den = 1.0 / (1.0 - k * h1)      # 1 - K_c h' >= 1: h decreases with Q
+    dd = 0.5 * inv_den                  # d delta/da
+    ka = k * dd                         # dQ/da with the film feedback
+    q2 = (dk * dd * dd + k * h2 * ka * ka) * inv_den
+    fd, dfd_a, dfd_adot = roller_damping(p[P_DAMPING], ka, q2, adot)
+    force = q + fd
+    if force > 0.0:
+        return force, ka + dfd_a, dfd_adot, q, delta, h, k, ka, it, conv
+    return 0.0, 0.0, 0.0, q, delta, h, k, ka, it, conv
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
+                     angle: float, p: np.ndarray, crown: np.ndarray,
+                     slice_x: np.ndarray, out: np.ndarray) -> None:
+    """Race force, tangent stiffness and damping of one bearing (module docstring).
+
+    Writes the 14 entries of ``out`` (see ``OUT_FIELDS``); returns nothing.
+    """
+    nz = int(p[P_Z])
+    ctx = film_context(p, speed)
+    phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
+    cph = math.cos(phi)
+    sph = math.sin(phi)
+    fy = 0.0
+    fz = 0.0
+    kyy = 0.0
+    kyz = 0.0
+    kzz = 0.0
+    cyy = 0.0
+    cyz = 0.0
+    czz = 0.0
+    iters = 0
+    conv_all = True
+    h_min = math.inf
+    q_max = 0.0
+    for j in range(nz):
+        c0 = p[P_TRIG + 2 * j]
+        s0 = p[P_TRIG + 2 * j + 1]
+        ct = cph * c0 - sph * s0        # cos(theta_j)
+        st = sph * c0 + cph * s0        # sin(theta_j)
+        a = z * ct + y * st
+        adot = zdot * ct + ydot * st
+        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_state(
+            a, adot, ctx, p, crown)
+        fy -= force * st
+        fz -= force * ct
+        kyy += dfa * st * st
+        kyz += dfa * st * ct
+        kzz += dfa * ct * ct
+        cyy += dfad * st * st
+        cyz += dfad * st * ct
+        czz += dfad * ct * ct
+        if it > iters:
+            iters = it
+        if not conv:
+            conv_all = False
+        if h < h_min:
+            h_min = h
+        if q > q_max:
+            q_max = q
+    out[0] = fy
+    out[1] = fz
+    out[2] = kyy
+    out[3] = kyz
+    out[4] = kyz
+    out[5] = kzz
+    out[6] = cyy
+    out[7] = cyz
+    out[8] = cyz
+    out[9] = czz
+    out[10] = iters
+    out[11] = 1.0 if conv_all else 0.0
+    out[12] = h_min if nz > 0 else 0.0
+    out[13] = q_max
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
+                     angle: float, p: np.ndarray, crown: np.ndarray,
+                     slice_x: np.ndarray, rollers: np.ndarray) -> None:
+    """Per-roller states of one bearing into ``rollers`` (shape (Z, 11), ROLLER_COLUMNS).
+
+    Uses the same per-roller function as :func:`evaluate_bearing`, so the table
+    is consistent with the race force bit for bit.
+    """
+    nz = int(p[P_Z])
+    ctx = film_context(p, speed)
+    phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
+    cph = math.cos(phi)
+    sph = math.sin(phi)
+    rough = p[P_ROUGHNESS]
+    for j in range(nz):
+        c0 = p[P_TRIG + 2 * j]
+        s0 = p[P_TRIG + 2 * j + 1]
+        ct = cph * c0 - sph * s0
+        st = sph * c0 + cph * s0
+        a = z * ct + y * st
+        adot = zdot * ct + ydot * st
+        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_state(
+            a, adot, ctx, p, crown)
+        th = math.atan2(st, ct)
+        if th < 0.0:
+            th += 2.0 * math.pi
+        k_ehl = 0.0
+        if q > 0.0 and ctx[0] > 0.0:
+            # -dQ/dh of the Dowson-Toyoda law at Q: Q / (0.1 A Q^-0.1)
+            k_ehl = -q / (DT_EXP_W * ctx[0] * math.pow(q, DT_EXP_W))
+        rollers[j, R_ANGLE] = th
+        rollers[j, R_Q] = q
+        rollers[j, R_H] = h
+        rollers[j, R_DELTA] = delta
+        rollers[j, R_KC] = k
+        rollers[j, R_KEHL] = k_ehl
+        rollers[j, R_LAMBDA] = h / rough
+        rollers[j, R_P] = force
+        rollers[j, R_KA] = ka
+        rollers[j, R_IT] = it
+        rollers[j, R_CONV] = 1.0 if conv else 0.0
+
+
+# ---------------------------------------------------------------- Python level
+_KIN_FIELDS = ("y", "z", "ydot", "zdot", "shaft_speed", "shaft_angle")
+
+
+def _as_state_arrays(kin: BearingKinematicsSample) -> list[np.ndarray]:
+    """Validated float64 arrays of the kinematics (ValueError names field and value)."""
+    arrays = []
+    n = None
+    for name in _KIN_FIELDS:
+        raw = getattr(kin, name)
+        try:
+            arr = np.asarray(raw, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"kinematics.{name} = {raw!r}: expected a 1-D array of "
+                             f"numbers") from None
+        if arr.ndim != 1:
+            raise ValueError(f"kinematics.{name} has shape {arr.shape}: expected a 1-D "
+                             f"array (one entry per bearing)")
+        if n is None:
+            n = arr.shape[0]
+            if n == 0:
+                raise ValueError("kinematics.y = []: expected at least one bearing")
+        elif arr.shape[0] != n:
+            raise ValueError(f"kinematics.{name} has {arr.shape[0]} entries: expected {n} "
+                             f"(the length of kinematics.y)")
+        bad = np.flatnonzero(~np.isfinite(arr))
+        if bad.size:
+            i = int(bad[0])
+            raise ValueError(f"kinematics.{name}[{i}] = {float(arr[i])!r}: expected a finite number")
+        if name == "shaft_speed":
+            neg = np.flatnonzero(arr < 0.0)
+            if neg.size:
+                i = int(neg[0])
+                raise ValueError(f"kinematics.shaft_speed[{i}] = {float(arr[i])!r}: expected a "
+                                 f"speed >= 0 rad/s")
+        arrays.append(np.ascontiguousarray(arr))
+    return arrays
+
+
+class BearingModel:
+    """The bearing model as a :class:`~tribo_bearing_node.interface.BearingForceProvider`.
+
+    Parameters
+    ----------
+    params : BearingParameters
+        Validated parameters (``BearingParameters.from_config(raw)``).
+    model : {"dry", "lubricated"}
+        Dry contact (no film, separation) or EHL film as a rigid layer.
+
+    Attributes
+    ----------
+    kernel_params, kernel_crown, kernel_slice_x : ndarray
+        The vectors :func:`evaluate_bearing` takes (do not modify).
+    """
+
+    def __init__(self, params: BearingParameters, model: str = "lubricated") -> None:
+        if not isinstance(params, BearingParameters):
+            raise ValueError(f"params = {params!r}: expected BearingParameters")
+        if model not in MODEL_CODES:
+            raise ValueError(f"model = {model!r}: expected one of {list(MODEL_CODES)}")
+        self.params = params
+        self.model = model
+        self.kernel_params, self.kernel_crown, self.kernel_slice_x = \
+            pack_kernel_params(params, model)
+
+    @property
+    def roller_count(self) -> int:
+        return self.params.bearing.roller_count
+
+    def __repr__(self) -> str:
+        b = self.params.bearing
+        return (f"BearingModel(model={self.model!r}, Z={b.roller_count}, "
+                f"C={b.radial_clearance!r} m, slices={b.contact.slices}, "
+                f"crown={b.contact.crown!r}, law={b.contact.load_deflection!r}, "
+                f"rule={self.params.film_solver.unloaded_rule!r})")
+
+    # --------------------------------------------------------------- one state
+    def evaluate(self, y: float, z: float, ydot: float = 0.0, zdot: float = 0.0,
+                 speed: float = 0.0, angle: float = 0.0) -> np.ndarray:
+        """Kernel output (14 floats, ``OUT_FIELDS``) of one bearing state (validated)."""
+        vals = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, ydot, zdot,
+                                                                   speed, angle)]
+        kin = BearingKinematicsSample(0, 0.0, *vals)
+        y_, z_, yd, zd, w, th = (a[0] for a in _as_state_arrays(kin))
+        out = np.empty(OUT_LENGTH)
+        evaluate_bearing(y_, z_, yd, zd, w, th, self.kernel_params, self.kernel_crown,
+                         self.kernel_slice_x, out)
+        return out
+
+    def rollers_table(self, y: float, z: float, ydot: float = 0.0, zdot: float = 0.0,
+                      speed: float = 0.0, angle: float = 0.0) -> np.ndarray:
+        """Per-roller table (Z, 11) of one state, columns ``ROLLER_COLUMNS`` (SI)."""
+        vals = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, ydot, zdot,
+                                                                   speed, angle)]
+        kin = BearingKinematicsSample(0, 0.0, *vals)
+        y_, z_, yd, zd, w, th = (a[0] for a in _as_state_arrays(kin))
+        tab = np.empty((self.roller_count, len(ROLLER_COLUMNS)))
+        evaluate_rollers(y_, z_, yd, zd, w, th, self.kernel_params, self.kernel_crown,
+                         self.kernel_slice_x, tab)
+        return tab
+
+    # ---------------------------------------------------------- provider API
+    def compute(self, kinematics: BearingKinematicsSample,
+                want_rollers: bool = False) -> BearingForcesSample:
+        """Race forces and tangents of every bearing of ``kinematics``.
+
+        Raises
+        ------
+        ValueError
+            NaN/inf, negative speed or inconsistent array shapes (names the field).
+        """
+        y, z, yd, zd, w, th = _as_state_arrays(kinematics)
+        n = y.shape[0]
+        force = np.empty((n, 2))
+        stiff = np.empty((n, 2, 2))
+        damp = np.empty((n, 2, 2))
+        iters = np.empty(n, dtype=np.int64)
+        conv = np.empty(n, dtype=bool)
+        hmin = np.empty(n)
+        qmax = np.empty(n)
+        out = np.empty(OUT_LENGTH)          # per call: compute may run in several threads
+        p, cr, sx = self.kernel_params, self.kernel_crown, self.kernel_slice_x
+        for i in range(n):
+            evaluate_bearing(float(y[i]), float(z[i]), float(yd[i]), float(zd[i]),
+                             float(w[i]), float(th[i]), p, cr, sx, out)
+            force[i] = out[0:2]
+            stiff[i] = out[2:6].reshape(2, 2)
+            damp[i] = out[6:10].reshape(2, 2)
+            iters[i] = int(out[10])
+            conv[i] = out[11] == 1.0
+            hmin[i] = out[12]
+            qmax[i] = out[13]
+        if conv.all():
+            status, message = STATUS_OK, ""
+        else:
+            bad = [int(i) for i in np.flatnonzero(~conv)]
+            status = STATUS_NOT_CONVERGED
+            message = (f"film iteration did not converge for bearing(s) {bad} within "
+                       f"film_solver.max_iterations = {self.params.film_solver.max_iterations}"
+                       f" (tolerance {self.params.film_solver.tolerance})")
+        rollers = None
+        if want_rollers:
+            rollers = [self._roller_states(i, y, z, yd, zd, w, th) for i in range(n)]
+        return BearingForcesSample(step=kinematics.step, status=status, message=message,
+                                   force=force, stiffness=stiff, damping=damp,
+                                   film_iterations=iters, film_converged=conv,
+                                   min_film_thickness=hmin, max_contact_force=qmax,
+                                   rollers=rollers)
+
+    def roller_states(self, kinematics: BearingKinematicsSample, i: int) -> RollerStatesSample:
+        """Per-roller state of bearing ``i`` (validated kinematics)."""
+        arrays = _as_state_arrays(kinematics)
+        n = arrays[0].shape[0]
+        if not (isinstance(i, (int, np.integer)) and 0 <= i < n):
+            raise ValueError(f"i = {i!r}: expected a bearing index 0 <= i < {n}")
+        return self._roller_states(int(i), *arrays)
+
+    def _roller_states(self, i, y, z, yd, zd, w, th) -> RollerStatesSample:
+        tab = np.empty((self.roller_count, len(ROLLER_COLUMNS)))
+        evaluate_rollers(float(y[i]), float(z[i]), float(yd[i]), float(zd[i]),
+                         float(w[i]), float(th[i]), self.kernel_params, self.kernel_crown,
+                         self.kernel_slice_x, tab)
+        return RollerStatesSample(bearing_index=i, angle=tab[:, R_ANGLE].copy(),
+                                  contact_force=tab[:, R_Q].copy(),
+                                  film_thickness=tab[:, R_H].copy(),
+                                  deformation=tab[:, R_DELTA].copy(),
+                                  contact_stiffness=tab[:, R_KC].copy(),
+                                  film_stiffness=tab[:, R_KEHL].copy(),
+                                  lambda_ratio=tab[:, R_LAMBDA].copy())

@@ -1,0 +1,425 @@
+"""Film-load coupling of one roller (DESIGN.md 2.3, 2.5).
+
+The roller load Q and the film thickness h depend on each other:
+
+    delta = s + h(Q),      s = a/2 - C        (dry approach of the contact)
+    Q = F(delta)                              (sliced contact, contact.py)
+    h(Q) = A Q^-0.1                           (Dowson-Toyoda, film.py)
+
+Since F increases with delta and h decreases with Q, the fixed point is unique
+for every s (for s -> -inf it has Q -> 0, the study's "contact maintained
+throughout").
+
+Solution method
+---------------
+Newton (with Halley's correction where the second derivative is available and
+the correction is moderate) on the logarithmic residual
+
+    r = ln(delta - s) - ln h(F(delta)) = ln(delta - s) + 0.1 ln F(delta) - ln A
+
+in the variable v = ln(delta - b), b = max(s, c_min) (c_min = smallest crown
+drop, so F > 0 on the whole domain). For s >= c_min, v = ln h and a step
+Delta v is the relative change of the film between iterations (the source's
+criterion); for s < c_min, v = ln(delta - c_min) resolves the vanishing
+deformation of a roller outside the load zone without cancellation (slice
+deformations are formed as (b - c_s) + e^v). r is strictly increasing in v with
+a slope of order one, so Newton is safe; it is nevertheless bracketed
+(bisection if a step leaves the bracket, steps limited to 20 in v).
+
+Start: for a flat roller with the power fit the problem reduces to the
+universal equation x - x^-m = sigma (m = 0.1 * 1.11, x = delta/delta_0,
+sigma = s/delta_0, delta_0^1.111 = A k^-0.1 with Q = k delta^1.11). Its
+solution ln x(sigma) is tabulated at import (quintic Hermite, spacing 1/32 on
+-8 <= sigma < 32, error < 3e-10; asymptotic forms outside) and gives the start
+for every profile and law (a crown enters through its mean drop). For the flat
+power-fit roller the start is already within the preset tolerance, so one step
+(two evaluations) suffices; crowned rollers or exact Lundberg take two to five.
+For a uniform crown with the power fit the residual is evaluated in closed form
+(no slice sum).
+
+Convergence: the iteration stops after the step with |Delta v| <= tol (which
+bounds the relative change of h_c between iterations, the source's test, and of
+the deformation), or when the start satisfies r = 0 to round-off (0 steps
+reported). The state returned is evaluated *after* the last step, so with the
+quadratic (cubic) convergence it is accurate far beyond tol. If the cap is hit
+the last iterate is returned with ``converged = False`` (always finite).
+
+Unloaded-roller rules (``film_solver.unloaded_rule``)
+----------------------------------------------------
+* RULE_MAINTAIN_CONTACT: the fixed point above at every s (the study). A roller
+  opposite the load keeps a load of order (A/|s|)^10: tiny, never zero.
+  Guard: if that load would be below ~1e-250 N (film coefficient vanishing, e.g.
+  near-zero speed, with a gap) the roller is reported separated (Q = 0).
+* RULE_SEPARATE: below Q_cut = ``film_cutoff_load`` the film is held at
+  h_max = A Q_cut^-0.1 instead of growing without bound as Q -> 0 (no
+  extrapolation of the EHL formula outside the loaded regime; the inlet cannot
+  fill a thicker gap). Hence: s + h_max <= c_min -> separated (Q = 0, delta =
+  s + h_max, the negative gap); F(s + h_max) <= Q_cut -> a dry contact behind a
+  rigid layer h_max; otherwise the fixed point, which then has Q > Q_cut. Force
+  and film are continuous at both edges (kinks only).
+
+Dry model / zero speed (A = 0): delta = s, Q = F(s), h = 0.
+
+Units: SI (m, N, N/m).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .contact import PF_EXPONENT, POWER_FIT, PROFILE_UNIFORM, roller_load
+from .film import DT_EXP_U, DT_EXP_W
+from .kernel_layout import (P_ACTIVE_LENGTH, P_CLEARANCE, P_CROWN_MEAN, P_CROWN_MIN,
+                            P_CUTOFF_LOAD, P_ENTRAIN_RATIO, P_FILM_CONST, P_LAW, P_LN_2L,
+                            P_LN_FIT_L, P_LN_KFLAT, P_MAX_ITER, P_MODEL, P_PF_COEF, P_PI_E,
+                            P_PROFILE, P_RULE, P_TOL, MODEL_LUBRICATED, RULE_SEPARATE)
+
+#: m = 0.1 * 1.11: exponent of the universal start equation x - x^-m = sigma.
+GUESS_M = -DT_EXP_W * PF_EXPONENT
+_SIG_LO = -8.0
+_SIG_HI = 32.0
+_SIG_STEP = 1.0 / 32.0
+#: Newton steps are limited to this change of v = ln(delta - b).
+MAX_STEP = 20.0
+#: Below this roller load a film-held roller is reported separated (underflow guard), N.
+TINY_LOAD = 1.0e-250
+
+
+def _universal_table() -> np.ndarray:
+    """ln x(sigma) and its first two derivatives on the grid (rows: nodes).
+
+    Solved by bisection in ln x, polished by Newton; with D = x + m x^-m the
+    derivatives are f' = 1/D and f'' = -(1 - m^2 x^(-m-1)) x / D^3.
+    """
+    m = GUESS_M
+    sig = _SIG_LO + _SIG_STEP * np.arange(int(round((_SIG_HI - _SIG_LO) / _SIG_STEP)) + 1)
+    lo = np.full_like(sig, -200.0)
+    hi = np.log(np.abs(sig) + 2.0)
+    for _ in range(120):
+        mid = 0.5 * (lo + hi)
+        x = np.exp(mid)
+        g = x - x ** -m - sig
+        lo = np.where(g < 0.0, mid, lo)
+        hi = np.where(g >= 0.0, mid, hi)
+    f = 0.5 * (lo + hi)
+    for _ in range(3):
+        x = np.exp(f)
+        f = f - (x - x ** -m - sig) / (x + m * x ** -m)
+    x = np.exp(f)
+    d = x + m * x ** -m
+    f1 = 1.0 / d
+    f2 = -(1.0 - m * m * x ** (-m - 1.0)) * x / d ** 3
+    return np.ascontiguousarray(np.stack([f, f1, f2], axis=1))
+
+
+_TABLE = _universal_table()
+
+
+@njit(cache=True, error_model="numpy")
+def universal_log_x(sigma: float) -> float:
+    """ln x of the solution of x - x^-m = sigma, m = 0.111 (start of the iteration).
+
+    Quintic Hermite interpolation of the tabulated solution (spacing 1/32,
+    error below 3e-10 in ln x) on -8 <= sigma < 32, asymptotic fixed-point
+    forms outside (error below 1e-9).
+
+    Examples
+    --------
+    >>> import math
+    >>> x = math.exp(universal_log_x(1.0))
+    >>> round(x - x ** -0.111, 9)
+    1.0
+    """
+    m = GUESS_M
+    if sigma < _SIG_LO:
+        # x^-m = x - sigma with x < 1e-8: two fixed-point steps of ln x = -ln(x - sigma)/m
+        lx = -math.log(-sigma) / m
+        return -math.log(-sigma + math.exp(lx)) / m
+    if sigma >= _SIG_HI:
+        x = sigma + math.pow(sigma + math.pow(1.0 + sigma, -m), -m)
+        x = sigma + math.pow(x, -m)
+        x = sigma + math.pow(x, -m)
+        return math.log(x)
+    u = (sigma - _SIG_LO) * (1.0 / _SIG_STEP)
+    i = int(u)
+    if i > _TABLE.shape[0] - 2:
+        i = _TABLE.shape[0] - 2
+    t = u - i
+    t2 = t * t
+    t3 = t2 * t
+    t4 = t3 * t
+    t5 = t4 * t
+    h = _SIG_STEP
+    return ((1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5) * _TABLE[i, 0]
+            + (t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5) * h * _TABLE[i, 1]
+            + 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5) * h * h * _TABLE[i, 2]
+            + 0.5 * (t3 - 2.0 * t4 + t5) * h * h * _TABLE[i + 1, 2]
+            + (-4.0 * t3 + 7.0 * t4 - 3.0 * t5) * h * _TABLE[i + 1, 1]
+            + (10.0 * t3 - 15.0 * t4 + 6.0 * t5) * _TABLE[i + 1, 0])
+
+
+@njit(cache=True, error_model="numpy")
+def film_coefficient_at(p: np.ndarray, speed: float) -> float:
+    """Film coefficient A of h = A Q^-0.1 at shaft speed ``speed`` (rad/s), m N^0.1.
+
+    Zero for the dry model and at zero speed (no film).
+    """
+    if p[P_MODEL] != MODEL_LUBRICATED:
+        return 0.0
+    u = p[P_ENTRAIN_RATIO] * abs(speed)
+    if u <= 0.0:
+        return 0.0
+    return p[P_FILM_CONST] * math.pow(u, DT_EXP_U)
+
+
+@njit(cache=True, error_model="numpy")
+def film_context(p: np.ndarray, speed: float) -> tuple[float, float, float, float, float]:
+    """Per-call constants of the film-load solve at one speed (computed once per bearing).
+
+    Returns
+    -------
+    film_coef : float
+        A of h = A Q^-0.1, m N^0.1 (0: no film).
+    ln_a : float
+        ln A.
+    ln_scale : float
+        ln delta_0 of the start model, delta_0^(1+m) = A k^-0.1 (module doc).
+    inv_scale : float
+        1/delta_0, 1/m.
+    h_max : float
+        Film held below the cut-off load by RULE_SEPARATE, A Q_cut^-0.1, m.
+    """
+    a = film_coefficient_at(p, speed)
+    if a <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    ln_a = math.log(a)
+    ln_scale = (ln_a + DT_EXP_W * p[P_LN_KFLAT]) / (1.0 + GUESS_M)
+    h_max = a * math.pow(p[P_CUTOFF_LOAD], DT_EXP_W)
+    return a, ln_a, ln_scale, math.exp(-ln_scale), h_max
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _eval(v, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e, la, ln2l,
+          lnfit, ln_a):
+    """Residual r(v), dr/dv, d2r/dv2 and the contact state at v = ln(delta - b).
+
+    ``fast``: uniform crown c0 with the power fit, Q = k (delta - c0)^1.11 in closed
+    form, so ln Q needs no slice sum and Q itself is formed once at the end
+    (returned q, k, dk are then 0; d = delta - c0 and ln Q are returned instead).
+    """
+    e = math.exp(v)
+    g = (b - s) + e                   # the film the geometry leaves, > 0
+    lg = v if b == s else math.log(g)
+    if fast:
+        d = (b - c0) + e
+        lnq = ln_kflat + PF_EXPONENT * math.log(d)
+        r = lg - DT_EXP_W * lnq - ln_a
+        dr = e * (d - DT_EXP_W * PF_EXPONENT * g) / (g * d)
+        return r, dr, 0.0, e, d, lnq, 0.0, 0.0, 0.0, g
+    q, k, dk = roller_load(b, e, crown, profile, law, coef, pi_e, la, ln2l, lnfit)
+    if q <= 0.0:
+        return -1.0e300, 1.0, 0.0, e, 0.0, 0.0, q, k, dk, g
+    kq = k / q
+    r = lg - DT_EXP_W * math.log(q) - ln_a
+    dr = e / g - DT_EXP_W * kq * e
+    # d/dv of e/g is e (b - s)/g^2; of (k/q) e it is e ((dk e + k)/q - (k/q)^2 e)
+    d2r = e * (b - s) / (g * g) - DT_EXP_W * e * ((dk * e + k) / q - kq * kq * e)
+    return r, dr, d2r, e, 0.0, 0.0, q, k, dk, g
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def solve_film_load(s: float, ctx: tuple[float, float, float, float, float],
+                    p: np.ndarray, crown: np.ndarray):
+    """Solve the film-load coupling of one roller (see module docstring).
+
+    Parameters
+    ----------
+    s : float
+        Dry approach of the contact a/2 - C, m.
+    ctx : tuple
+        :func:`film_context` at the shaft speed.
+    p : ndarray
+        Kernel parameter vector (kernel_layout).
+    crown : ndarray
+        Crown drop per slice, m.
+
+    Returns
+    -------
+    q : float
+        Contact load Q, N.
+    delta : float
+        Contact deformation delta = s + h, m (negative: gap of a separated roller).
+    h : float
+        Film thickness, m.
+    k : float
+        K_c = dQ/d(delta), N/m.
+    dk : float
+        d2Q/d(delta)2, N/m^2.
+    h1 : float
+        dh/dQ of the film law in force, m/N (0 without film or when held).
+    h2 : float
+        d2h/dQ2, m/N^2.
+    iterations : int
+        Newton (Halley) steps taken.
+    converged : bool
+    """
+    film_coef, ln_a, ln_scale, inv_scale, h_max = ctx
+    profile = int(p[P_PROFILE])
+    law = int(p[P_LAW])
+    coef = p[P_PF_COEF]
+    pi_e = p[P_PI_E]
+    la = p[P_ACTIVE_LENGTH]
+    ln2l = p[P_LN_2L]
+    lnfit = p[P_LN_FIT_L]
+    c_min = p[P_CROWN_MIN]
+    if film_coef <= 0.0:
+        q, k, dk = roller_load(s, 0.0, crown, profile, law, coef, pi_e, la, ln2l, lnfit)
+        return q, s, 0.0, k, dk, 0.0, 0.0, 0, True
+
+    v_lo = -math.inf
+    v_hi = math.inf
+    b = max(s, c_min)
+    if p[P_RULE] == RULE_SEPARATE:
+        d1 = s + h_max
+        if d1 <= c_min:
+            return 0.0, d1, h_max, 0.0, 0.0, 0.0, 0.0, 0, True
+        q1, k1, dk1 = roller_load(s, h_max, crown, profile, law, coef, pi_e, la, ln2l, lnfit)
+        if q1 <= p[P_CUTOFF_LOAD]:
+            return q1, d1, h_max, k1, dk1, 0.0, 0.0, 0, True
+        # the fixed point has Q > Q_cut, so h < h_max: delta < d1
+        v_hi = math.log(d1 - b)
+
+    # start: the universal flat power-fit solution, crown by its mean drop
+    c_mean = p[P_CROWN_MEAN]
+    lx = universal_log_x((s - c_mean) * inv_scale)
+    if s >= c_min:
+        v = ln_scale - GUESS_M * lx          # ln h = ln(delta0 x^-m), no cancellation
+    else:
+        ln_gap = ln_scale + lx
+        if ln_gap < -575.0:
+            # underflow guard (maintain_contact only): the load would be < ~1e-250 N
+            return 0.0, c_min, c_min - s, 0.0, 0.0, 0.0, 0.0, 0, True
+        if c_mean > c_min:
+            v = math.log(c_mean - c_min + math.exp(ln_gap))
+        else:
+            v = ln_gap
+    if v >= v_hi:
+        v = v_hi - 1.0e-3
+
+    tol = p[P_TOL]
+    max_iter = int(p[P_MAX_ITER])
+    fast = profile == PROFILE_UNIFORM and law == POWER_FIT
+    c0 = crown[0]
+    ln_kflat = p[P_LN_KFLAT]
+    it = 0
+    conv = False
+    r, dr, d2r, e, d, lnq, q, k, dk, g = _eval(v, b, s, fast, c0, ln_kflat, crown, profile,
+                                               law, coef, pi_e, la, ln2l, lnfit, ln_a)
+    while it < max_iter:
+        if r < 0.0:
+            v_lo = max(v_lo, v)
+        elif r > 0.0:
+            v_hi = min(v_hi, v)
+        else:
+            conv = True
+            break
+        step = -r / dr
+        # Halley's correction where it is safe (cubic convergence; Newton otherwise)
+        corr = 1.0 + 0.5 * step * d2r / dr
+        if corr > 0.5 and corr < 2.0:
+            step /= corr
+        if step > MAX_STEP:
+            step = MAX_STEP
+        elif step < -MAX_STEP:
+            step = -MAX_STEP
+        v_new = v + step
+        if v_new == v:
+            # the step is below the round-off of v: nothing left to improve
+            conv = True
+            break
+        # r < 0 gives v_lo = v < v_new, r > 0 gives v_new < v = v_hi, so when the
+        # step leaves the bracket both ends are finite and bisection is defined
+        if (v_new <= v_lo or v_new >= v_hi) and v_lo > -math.inf and v_hi < math.inf:
+            v_new = 0.5 * (v_lo + v_hi)
+        step = v_new - v
+        v = v_new
+        it += 1
+        r, dr, d2r, e, d, lnq, q, k, dk, g = _eval(v, b, s, fast, c0, ln_kflat, crown,
+                                                   profile, law, coef, pi_e, la, ln2l,
+                                                   lnfit, ln_a)
+        if abs(step) <= tol or abs(step) <= 4.0e-16 * abs(v):
+            conv = True
+            break
+    delta = b + e
+    if fast:
+        q = math.exp(lnq)
+        inv_d = 1.0 / d
+        k = PF_EXPONENT * q * inv_d
+        dk = (PF_EXPONENT - 1.0) * k * inv_d
+    if q < TINY_LOAD:
+        return 0.0, delta, g, 0.0, 0.0, 0.0, 0.0, it, conv
+    h = g
+    h_q = h / q
+    h1 = DT_EXP_W * h_q
+    h2 = DT_EXP_W * (DT_EXP_W - 1.0) * h_q / q
+    return q, delta, h, k, dk, h1, h2, it, conv
+
+
+# ---------------------------------------------------------------- Python level
+@dataclass(frozen=True)
+class RollerSolution:
+    """Converged state of one roller contact (SI units).
+
+    Attributes
+    ----------
+    load : float
+        Q, N.
+    deformation : float
+        delta, m.
+    film_thickness : float
+        h_c, m.
+    contact_stiffness : float
+        K_c = dQ/d(delta), N/m.
+    film_stiffness : float
+        K_EHL = -dQ/dh_c of the Dowson-Toyoda law at Q (= 10 Q/h_DT(Q)), N/m;
+        0 without film or for Q = 0.
+    approach_stiffness : float
+        dQ/da including the film feedback, (K_c/2)/(1 - K_c dh/dQ), N/m.
+    iterations : int
+    converged : bool
+    """
+
+    load: float
+    deformation: float
+    film_thickness: float
+    contact_stiffness: float
+    film_stiffness: float
+    approach_stiffness: float
+    iterations: int
+    converged: bool
+
+
+def solve_roller(kernel_params: np.ndarray, kernel_crown: np.ndarray, approach: float,
+                 speed: float) -> RollerSolution:
+    """Film-load solution of one roller at race approach ``approach`` (m) and shaft
+    speed ``speed`` (rad/s), for the model described by the kernel vectors
+    (``BearingModel.kernel_params``, ``kernel_crown``)."""
+    ctx = film_context(kernel_params, float(speed))
+    a_coef = ctx[0]
+    s = 0.5 * approach - kernel_params[P_CLEARANCE]
+    q, d, h, k, dk, h1, h2, it, conv = _solve_py(float(s), ctx, kernel_params, kernel_crown)
+    k_ehl = 0.0
+    if q > 0.0 and a_coef > 0.0:
+        k_ehl = -q / (DT_EXP_W * a_coef * q ** DT_EXP_W)
+    ka = 0.5 * k / (1.0 - k * h1)
+    return RollerSolution(float(q), float(d), float(h), float(k), float(k_ehl),
+                          float(ka), int(it), bool(conv))
+
+
+@njit(cache=True, error_model="numpy")
+def _solve_py(s, ctx, p, crown):
+    """Python entry to the inlined :func:`solve_film_load`."""
+    return solve_film_load(s, ctx, p, crown)

@@ -1,0 +1,257 @@
+"""Bearing, solids, lubricant and film-solver parameters (validated, SI units).
+
+Read from the shared configuration's sections ``bearing``, ``solids``,
+``lubricant`` and ``film_solver`` (``config/paper.yaml``) with
+:meth:`BearingParameters.from_config`. Every bad value raises ``ValueError``
+with one ``section.field = value: expected ...`` part per problem.
+
+Derived quantities (DESIGN.md 2.1-2.2) are properties of
+:class:`BearingParameters`: raceway and roller radii, equivalent radius R_x,
+reduced modulus E', slice length.
+"""
+from __future__ import annotations
+
+import re
+from typing import Any, ClassVar, Literal
+
+from pydantic import (BaseModel, ConfigDict, Field, ValidationError, ValidationInfo,
+                      field_validator, model_validator)
+
+from ._validation import format_validation_error
+from .film import equivalent_radius, reduced_modulus
+
+_FROZEN = ConfigDict(extra="forbid", frozen=True)
+_FIELD_MSG = re.compile(r"^[A-Za-z_][\w.]* = ")
+
+
+def _fmt(exc: ValidationError, section: str) -> str:
+    """Like :func:`format_validation_error`, with model-level messages that already
+    name their field (``"field = value: ..."``) prefixed by the section path."""
+    parts = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in (section, *err["loc"]) if p != "")
+        msg = err["msg"]
+        if msg.startswith("Value error, "):
+            msg = msg[len("Value error, "):]
+        if err["type"] == "missing":
+            parts.append(f"{loc}: missing (a value is required)")
+        elif err["type"] == "value_error" and _FIELD_MSG.match(msg):
+            parts.append(f"{loc}.{msg}")
+        else:
+            parts.append(f"{loc} = {err.get('input')!r}: {msg}")
+    return "; ".join(parts) if parts else format_validation_error(exc, section)
+
+
+class ContactParameters(BaseModel):
+    """Roller-race contact model (section ``bearing.contact``, DESIGN.md 2.4)."""
+
+    model_config = _FROZEN
+
+    slices: int = Field(20, ge=1, le=1000, description="slices over the active length")
+    active_length: float = Field(gt=0.0, lt=1.0, allow_inf_nan=False,
+                                 description="active roller length l_a, m")
+    crown: Literal["flat", "circular", "logarithmic"] = "flat"
+    crown_drop: float = Field(0.0, ge=0.0, allow_inf_nan=False,
+                              description="crown drop at the ends of l_a, m")
+    crown_design_load: float = Field(1000.0, gt=0.0, allow_inf_nan=False,
+                                     description="design load of the logarithmic "
+                                                 "profile, N")
+    load_deflection: Literal["power_fit", "lundberg"] = "power_fit"
+
+    @model_validator(mode="after")
+    def _drop_small(self) -> "ContactParameters":
+        if self.crown_drop > 0.05 * self.active_length:
+            raise ValueError(f"crown_drop = {self.crown_drop!r}: expected at most "
+                             f"5 % of active_length = {self.active_length!r} m")
+        return self
+
+
+class BearingGeometry(BaseModel):
+    """Bearing geometry and roller set (section ``bearing``, DESIGN.md 1, 2.1, 2.3, 2.6)."""
+
+    model_config = _FROZEN
+
+    pitch_diameter: float = Field(gt=0.0, lt=10.0, allow_inf_nan=False,
+                                  description="d_m, m")
+    roller_diameter: float = Field(gt=0.0, allow_inf_nan=False, description="D, m")
+    roller_length: float = Field(gt=0.0, allow_inf_nan=False,
+                                 description="total roller length, m")
+    roller_count: int = Field(ge=3, le=500, description="Z")
+    bore_diameter: float = Field(gt=0.0, allow_inf_nan=False,
+                                 description="inner-race bore, m")
+    radial_clearance: float = Field(0.0, ge=-1.0e-4, le=1.0e-3, allow_inf_nan=False,
+                                    description="C (> 0 clearance, < 0 preload), m")
+    composite_roughness: float = Field(gt=0.0, lt=1.0e-4, allow_inf_nan=False,
+                                       description="roller + race roughness, m")
+    cage_angle_offset: float = Field(0.0, allow_inf_nan=False,
+                                     description="theta_0, rad")
+    damping_factor: float = Field(1.0e-5, ge=0.0, le=1.0e-3, allow_inf_nan=False,
+                                  description="f_damp, s")
+    contact: ContactParameters
+
+    @field_validator("roller_diameter")
+    @classmethod
+    def _roller_fits(cls, v: float, info: ValidationInfo) -> float:
+        dm = info.data.get("pitch_diameter")
+        if dm is not None and v >= 0.5 * dm:
+            raise ValueError(f"expected less than pitch_diameter/2 = {0.5 * dm!r} m")
+        return v
+
+    @field_validator("bore_diameter")
+    @classmethod
+    def _bore_fits(cls, v: float, info: ValidationInfo) -> float:
+        dm = info.data.get("pitch_diameter")
+        d = info.data.get("roller_diameter")
+        if dm is not None and d is not None and v >= dm - d:
+            raise ValueError(f"expected less than the inner raceway diameter "
+                             f"pitch_diameter - roller_diameter = {dm - d!r} m")
+        return v
+
+    @model_validator(mode="after")
+    def _active_fits(self) -> "BearingGeometry":
+        if self.contact.active_length > self.roller_length:
+            raise ValueError(f"contact.active_length = {self.contact.active_length!r}: "
+                             f"expected at most roller_length = {self.roller_length!r} m")
+        return self
+
+
+class SolidsParameters(BaseModel):
+    """Elastic properties of roller and race, same material (section ``solids``)."""
+
+    model_config = _FROZEN
+
+    elastic_modulus: float = Field(gt=0.0, allow_inf_nan=False, description="E, Pa")
+    poisson_ratio: float = Field(gt=-1.0, lt=0.5, allow_inf_nan=False, description="nu, 1")
+
+
+class LubricantParameters(BaseModel):
+    """Lubricant at the contact inlet (section ``lubricant``, DESIGN.md 2.2).
+
+    ``density`` is validated and kept for the record; the isothermal
+    Dowson-Toyoda formula does not use it.
+    """
+
+    model_config = _FROZEN
+
+    dynamic_viscosity: float = Field(gt=0.0, allow_inf_nan=False, description="eta_0, Pa s")
+    pressure_viscosity: float = Field(gt=0.0, allow_inf_nan=False, description="alpha, 1/Pa")
+    density: float = Field(gt=0.0, allow_inf_nan=False, description="kg/m3")
+
+
+class FilmSolverParameters(BaseModel):
+    """Film-load iteration and unloaded-roller rule (section ``film_solver``, DESIGN.md 2.5).
+
+    ``unloaded_rule``:
+
+    * ``maintain_contact`` (the study): the Dowson-Toyoda film is used at every
+      load, so every roller carries a (possibly tiny) load; no roller separates.
+    * ``separate``: below ``film_cutoff_load`` the formula is not extrapolated; the
+      film keeps the thickness h_c(film_cutoff_load) (the thickest film the inlet
+      meniscus is taken to build), so a roller whose dry approach a/2 - C is below
+      -h_c(film_cutoff_load) separates with zero force and stiffness. Force and
+      film are continuous across both edges.
+
+    The default cut-off, 1 N, is about 0.1 % of a roller load in the study's load
+    zone (1-2 kN): h_c(1 N) = 2000^0.1 h_c(2 kN) ~ 2.1 h_c(2 kN), i.e. a roller
+    separates once its gap exceeds about twice the loaded film.
+    """
+
+    model_config = _FROZEN
+
+    tolerance: float = Field(1.0e-8, gt=0.0, le=0.1, allow_inf_nan=False,
+                             description="relative change of h_c (and of the "
+                                         "deformation) between iterations, 1")
+    max_iterations: int = Field(50, ge=1, le=1000)
+    unloaded_rule: Literal["maintain_contact", "separate"] = "maintain_contact"
+    film_cutoff_load: float = Field(1.0, gt=0.0, allow_inf_nan=False,
+                                    description="load below which the film is held at "
+                                                "h_c(film_cutoff_load), N")
+
+
+class BearingParameters(BaseModel):
+    """Everything the bearing model needs, validated (SI units)."""
+
+    model_config = _FROZEN
+
+    bearing: BearingGeometry
+    solids: SolidsParameters
+    lubricant: LubricantParameters
+    film_solver: FilmSolverParameters = FilmSolverParameters()
+
+    SECTIONS: ClassVar[tuple[str, ...]] = ("bearing", "solids", "lubricant", "film_solver")
+
+    @classmethod
+    def from_config(cls, raw: dict[str, Any]) -> "BearingParameters":
+        """Validate the sections ``bearing``, ``solids``, ``lubricant``, ``film_solver``.
+
+        Parameters
+        ----------
+        raw : dict
+            The configuration as returned by ``tribosim.config.load_yaml``.
+
+        Raises
+        ------
+        ValueError
+            One ``section.field = value: message`` part per problem, all sections.
+        """
+        if not isinstance(raw, dict):
+            raise ValueError(f"config = {raw!r}: expected a mapping of sections")
+        models = {"bearing": BearingGeometry, "solids": SolidsParameters,
+                  "lubricant": LubricantParameters, "film_solver": FilmSolverParameters}
+        built: dict[str, BaseModel] = {}
+        errors: list[str] = []
+        for name, model in models.items():
+            section = raw.get(name, {} if name == "film_solver" else None)
+            if section is None:
+                errors.append(f"{name}: missing section")
+                continue
+            if not isinstance(section, dict):
+                errors.append(f"{name} = {section!r}: expected a mapping")
+                continue
+            try:
+                built[name] = model.model_validate(section)
+            except ValidationError as exc:
+                errors.append(_fmt(exc, name))
+        if errors:
+            raise ValueError("; ".join(errors))
+        return cls(**built)
+
+    def replace(self, section: str, **fields: Any) -> "BearingParameters":
+        """A validated copy with some fields of one section changed.
+
+        Example: ``params.replace("bearing", radial_clearance=-2.0e-6)``.
+        """
+        if section not in self.SECTIONS:
+            raise ValueError(f"section = {section!r}: expected one of {list(self.SECTIONS)}")
+        data = self.model_dump()
+        data[section].update(fields)
+        return BearingParameters.from_config(data)
+
+    # ----------------------------------------------------------- derived (SI)
+    @property
+    def roller_radius(self) -> float:
+        """r = D/2, m."""
+        return 0.5 * self.bearing.roller_diameter
+
+    @property
+    def inner_raceway_radius(self) -> float:
+        """R = d_m/2 - D/2, m."""
+        return 0.5 * (self.bearing.pitch_diameter - self.bearing.roller_diameter)
+
+    @property
+    def equivalent_radius(self) -> float:
+        """R_x = R r/(R + r), m."""
+        return equivalent_radius(self.bearing.pitch_diameter, self.bearing.roller_diameter)
+
+    @property
+    def reduced_modulus(self) -> float:
+        """E' = 2/((1-nu^2)/E + (1-nu^2)/E), Pa."""
+        s = self.solids
+        return reduced_modulus(s.elastic_modulus, s.poisson_ratio,
+                               s.elastic_modulus, s.poisson_ratio)
+
+    @property
+    def slice_length(self) -> float:
+        """l_s = l_a / slices, m."""
+        c = self.bearing.contact
+        return c.active_length / c.slices

@@ -1,0 +1,11 @@
+"""MCAP bags of co-simulation runs: schemas, writing, reading (rosbag2 layout).
+
+- :mod:`.schema`: ``ros2msg`` definitions and RIHS01 hashes of installed types.
+- :mod:`.writer`: :class:`BagWriter`, the crash-tolerant writer (recorder, in-process runs).
+- :mod:`.reader`: :class:`Bag`, a reader that tolerates a file whose writer was killed.
+- :mod:`.flatten`: decoded messages as named columns with units (export, plot, verify).
+"""
+from .reader import Bag, BagMessage, BagSummary, ReadStatus, service_exchanges
+from .writer import BagWriter
+
+__all__ = ["Bag", "BagMessage", "BagSummary", "BagWriter", "ReadStatus", "service_exchanges"]

@@ -1,0 +1,201 @@
+"""Decoded messages as flat named columns with units (for export, plot and verify).
+
+A message becomes an ordered mapping ``name -> scalar``: nested fields join with
+``.``, array elements get ``[i]`` (``y[0]``, ``bearings[1].contact_force[16]``),
+``builtin_interfaces/Time`` values become one column in seconds
+(``header.stamp``), byte arrays (``info.client_gid``) one hex string. The 4-per-bearing
+row-major tangent matrices get their component: ``stiffness[0,yz]``.
+
+Units come from :data:`UNITS`, keyed ``pkg/Type.field`` -- the units the ``.msg``
+comments state (a unit test checks the two agree). Column headers are
+``name (unit)``; unitless counters and flags have no unit.
+"""
+from __future__ import annotations
+
+import fnmatch
+import math
+import re
+from types import SimpleNamespace
+from typing import Any, Iterable
+
+#: Units of the interface fields, as stated in the .msg comments (SI).
+UNITS: dict[str, str] = {
+    "builtin_interfaces/Time": "s",
+    "tribo_interfaces/ExcitationState.time": "s",
+    "tribo_interfaces/ExcitationState.shaft_speed": "rad/s",
+    "tribo_interfaces/ExcitationState.shaft_angle": "rad",
+    "tribo_interfaces/ExcitationState.motor_torque_mean": "N m",
+    "tribo_interfaces/ExcitationState.motor_torque": "N m",
+    "tribo_interfaces/ExcitationState.mesh_force_tangential": "N",
+    "tribo_interfaces/ExcitationState.mesh_force_radial": "N",
+    "tribo_interfaces/ExcitationState.force_y": "N",
+    "tribo_interfaces/ExcitationState.force_z": "N",
+    "tribo_interfaces/ExcitationState.torque_x": "N m",
+    "tribo_interfaces/BearingKinematics.time": "s",
+    "tribo_interfaces/BearingKinematics.y": "m",
+    "tribo_interfaces/BearingKinematics.z": "m",
+    "tribo_interfaces/BearingKinematics.ydot": "m/s",
+    "tribo_interfaces/BearingKinematics.zdot": "m/s",
+    "tribo_interfaces/BearingKinematics.shaft_speed": "rad/s",
+    "tribo_interfaces/BearingKinematics.shaft_angle": "rad",
+    "tribo_interfaces/BearingForces.force_y": "N",
+    "tribo_interfaces/BearingForces.force_z": "N",
+    "tribo_interfaces/BearingForces.stiffness": "N/m",
+    "tribo_interfaces/BearingForces.damping": "N s/m",
+    "tribo_interfaces/BearingForces.min_film_thickness": "m",
+    "tribo_interfaces/BearingForces.max_contact_force": "N",
+    "tribo_interfaces/RollerStates.angle": "rad",
+    "tribo_interfaces/RollerStates.contact_force": "N",
+    "tribo_interfaces/RollerStates.film_thickness": "m",
+    "tribo_interfaces/RollerStates.deformation": "m",
+    "tribo_interfaces/RollerStates.contact_stiffness": "N/m",
+    "tribo_interfaces/RollerStates.film_stiffness": "N/m",
+    "tribo_interfaces/RollerStates.lambda_ratio": "1",
+}
+
+#: Fields holding a 2x2 matrix per bearing, row-major: the component labels.
+MATRIX_FIELDS = {"tribo_interfaces/BearingForces.stiffness": ("yy", "yz", "zy", "zz"),
+                 "tribo_interfaces/BearingForces.damping": ("yy", "yz", "zy", "zz")}
+
+#: Display conversions at the edge (plots, CLI): SI unit -> (label, factor).
+DISPLAY_UNITS = {"m": ("um", 1e6), "rad/s": ("rpm", 60.0 / (2.0 * math.pi)), "m/s": ("mm/s", 1e3)}
+
+
+def type_key(msg: Any) -> str:
+    """``pkg/Type`` of a decoded message (rclpy or mcap-ros2), "" if unknown."""
+    t = getattr(type(msg), "_type", None)             # mcap-ros2: "pkg/Type"
+    if isinstance(t, str):
+        return t
+    mod = type(msg).__module__.split(".")             # rclpy: pkg.msg._type
+    if len(mod) >= 2 and hasattr(type(msg), "get_fields_and_field_types"):
+        return f"{mod[0]}/{type(msg).__name__}"
+    return ""
+
+
+def field_names(msg: Any) -> list[str]:
+    """Field names of a decoded message (rclpy, mcap-ros2 or a SimpleNamespace), in order."""
+    get = getattr(type(msg), "get_fields_and_field_types", None)
+    if get is not None:
+        return list(get().keys())
+    slots = getattr(type(msg), "__slots__", None)
+    if slots is not None and not isinstance(slots, str):
+        return list(slots)
+    return [k for k in vars(msg) if not k.startswith("_")]
+
+
+_names = field_names
+
+
+def is_message(v: Any) -> bool:
+    """Whether ``v`` is a decoded message (as opposed to a primitive or a sequence)."""
+    cls = type(v)
+    return (hasattr(cls, "get_fields_and_field_types")
+            or (hasattr(cls, "__slots__") and hasattr(cls, "_type"))
+            or isinstance(v, SimpleNamespace))
+
+
+_is_message = is_message
+
+
+def _is_time(v: Any) -> bool:
+    names = _names(v)
+    return names == ["sec", "nanosec"]
+
+
+def flatten(msg: Any, prefix: str = "", units: dict[str, str] | None = None) -> dict[str, Any]:
+    """Flatten a decoded message into ``{column name: scalar}``.
+
+    If ``units`` is given it is filled with ``{column name: unit}`` ("" when none).
+
+    >>> from types import SimpleNamespace as N
+    >>> flatten(N(step=3, y=[1.0, 2.0], header=N(stamp=N(sec=1, nanosec=5))))
+    {'step': 3, 'y[0]': 1.0, 'y[1]': 2.0, 'header.stamp': 1.000000005}
+    """
+    out: dict[str, Any] = {}
+    _flatten_into(msg, prefix, out, units)
+    return out
+
+
+def _flatten_into(msg: Any, prefix: str, out: dict, units: dict | None) -> None:
+    tkey = type_key(msg)
+    for name in _names(msg):
+        value = getattr(msg, name)
+        col = f"{prefix}{name}"
+        fkey = f"{tkey}.{name}"
+        unit = UNITS.get(fkey, "")
+        if _is_message(value):
+            if _is_time(value):
+                out[col] = float(value.sec) + 1e-9 * float(value.nanosec)
+                if units is not None:
+                    units[col] = "s"
+            else:
+                _flatten_into(value, col + ".", out, units)
+        elif isinstance(value, (str, bytes)):
+            out[col] = value if isinstance(value, str) else value.hex()
+            if units is not None:
+                units[col] = ""
+        elif hasattr(value, "__len__"):
+            seq = list(value)
+            if seq and _is_message(seq[0]):
+                for i, item in enumerate(seq):
+                    if _is_time(item):
+                        out[f"{col}[{i}]"] = float(item.sec) + 1e-9 * float(item.nanosec)
+                        if units is not None:
+                            units[f"{col}[{i}]"] = "s"
+                    else:
+                        _flatten_into(item, f"{col}[{i}].", out, units)
+            elif name == "client_gid" or isinstance(value, (bytes, bytearray)):
+                out[col] = bytes(int(b) & 0xFF for b in seq).hex()
+                if units is not None:
+                    units[col] = ""
+            else:
+                labels = MATRIX_FIELDS.get(fkey)
+                for i, v in enumerate(seq):
+                    c = f"{col}[{i // 4},{labels[i % 4]}]" if labels else f"{col}[{i}]"
+                    out[c] = _scalar(v)
+                    if units is not None:
+                        units[c] = unit
+        else:
+            out[col] = _scalar(value)
+            if units is not None:
+                units[col] = unit
+
+
+def _scalar(v: Any) -> Any:
+    if isinstance(v, bool):
+        return v
+    if hasattr(v, "item"):                 # numpy scalar
+        return v.item()
+    return v
+
+
+def header(name: str, unit: str) -> str:
+    """Column header ``name (unit)``, or ``name`` without a unit.
+
+    >>> header("y[0]", "m"), header("step", "")
+    ('y[0] (m)', 'step')
+    """
+    return f"{name} ({unit})" if unit else name
+
+
+_INDEX = re.compile(r"\[[^\]]*\]")
+
+
+def field_group(column: str) -> str:
+    """A column's field without indices: ``forces.rollers[1].angle[3]`` -> ``forces.rollers.angle``."""
+    return _INDEX.sub("", column)
+
+
+def matches(column: str, patterns: Iterable[str]) -> bool:
+    """Whether a column is selected by any pattern: the exact name, a field prefix
+    (``y`` selects ``y[0]``, ``forces`` selects ``forces.force_y[1]``), its field
+    group, or an fnmatch glob.
+
+    >>> matches("forces.force_y[1]", ["forces.force_y"]), matches("y[0]", ["z"])
+    (True, False)
+    """
+    for p in patterns:
+        if (column == p or column.startswith(p + "[") or column.startswith(p + ".")
+                or field_group(column) == p or fnmatch.fnmatchcase(column, p)):
+            return True
+    return False

@@ -1,0 +1,289 @@
+"""Proving a bearing node equivalent to a recorded one (``tribosim bag verify``).
+
+Every ``ComputeBearingForces`` request recorded on the service event topic is sent,
+in recorded order and one at a time (a model with state between calls sees the same
+sequence), to a live service; each answer is compared with the recorded response,
+field by field.
+
+Deviation of a field at a step (a field = a response field with its indices dropped,
+e.g. ``forces.force_y`` over both bearings, ``forces.rollers.contact_force`` over all
+rollers):
+
+- absolute: ``max_i |new_i - rec_i|`` (in the field's unit);
+- relative: the absolute deviation divided by ``max_i |rec_i|``, the field's magnitude
+  at that step (so a component crossing zero does not inflate it).
+
+A floating-point field exceeds the tolerance when its absolute deviation is above
+``atol`` AND its relative deviation above ``rtol`` (defaults 0 and 1e-9: the same
+implementation answers bit-identically, float64 end to end). Integer, boolean and text
+fields (status, step, film iterations, film convergence, message) must match exactly;
+a length change fails the field. The verdict: pass if no field exceeds at any step;
+reported are the maximum deviations per field and the first step that exceeds.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any, Iterable
+
+from .flatten import field_group, flatten, matches
+from .reader import Bag, service_exchanges
+
+EVENT_SUFFIX = "/_service_event"
+
+
+@dataclass
+class FieldDeviation:
+    """Deviation statistics of one response field over all compared steps.
+
+    Attributes
+    ----------
+    field : str
+    unit : str
+    exact : bool
+        Compared for equality (integers, booleans, text) rather than with tolerances.
+    max_abs, max_rel : float
+        Largest absolute (unit of the field) and relative (1) deviation.
+    n_exceed : int
+        Steps at which the field exceeded the tolerance.
+    first_exceed_step : int or None
+    note : str
+        E.g. a length mismatch.
+    """
+
+    field: str
+    unit: str = ""
+    exact: bool = False
+    max_abs: float = 0.0
+    max_rel: float = 0.0
+    n_exceed: int = 0
+    first_exceed_step: int | None = None
+    note: str = ""
+
+
+@dataclass
+class VerifyResult:
+    """Outcome of a verification run."""
+
+    service: str
+    event_topic: str
+    rtol: float
+    atol: float
+    n_recorded: int = 0
+    n_compared: int = 0
+    n_without_response: int = 0
+    fields: dict[str, FieldDeviation] = field(default_factory=dict)
+    first_exceed_step: int | None = None
+    first_exceed_fields: list[str] = field(default_factory=list)
+    wall_s: float = 0.0
+
+    @property
+    def passed(self) -> bool:
+        return self.n_compared > 0 and self.first_exceed_step is None
+
+    def to_text(self) -> str:
+        lines = [f"verify {self.event_topic} against {self.service}: {self.n_compared} of "
+                 f"{self.n_recorded} recorded requests compared in {self.wall_s:.2f} s "
+                 f"(rtol {self.rtol:g}, atol {self.atol:g})"]
+        if self.n_without_response:
+            lines.append(f"  {self.n_without_response} recorded requests had no recorded response "
+                         f"(skipped)")
+        names = {f.field: (f"{f.field} ({f.unit})" if f.unit else f.field) for f in self.fields.values()}
+        w = max([len(n) for n in names.values()] + [5])
+        lines.append(f"  {'field':<{w}}  {'max abs dev':>12}  {'max rel dev':>11}  {'exceeds':>7}  first step")
+        for f in self.fields.values():
+            rel = "exact" if f.exact else f"{f.max_rel:.3e}"
+            first = "" if f.first_exceed_step is None else str(f.first_exceed_step)
+            lines.append(f"  {names[f.field]:<{w}}  {f.max_abs:>12.3e}  {rel:>11}  {f.n_exceed:>7}  {first}"
+                         f"{('  ' + f.note) if f.note else ''}")
+        if self.passed:
+            lines.append("PASS: every response within tolerance")
+        elif self.n_compared == 0:
+            lines.append("FAIL: no request was compared")
+        else:
+            lines.append(f"FAIL: first step exceeding the tolerance: {self.first_exceed_step} "
+                         f"({', '.join(self.first_exceed_fields)})")
+        return "\n".join(lines)
+
+    def to_json(self) -> str:
+        d = asdict(self)
+        d["passed"] = self.passed
+        return json.dumps(d, indent=2, default=str)
+
+
+def _is_float(v: Any) -> bool:
+    return isinstance(v, float)
+
+
+def compare_responses(recorded: Any, new: Any, rtol: float = 1e-9, atol: float = 0.0,
+                      ignore: Iterable[str] = ()) -> dict[str, dict[str, Any]]:
+    """Compare two decoded responses field by field.
+
+    Returns ``{field: {"abs": float, "rel": float, "exceeds": bool, "exact": bool,
+    "unit": str, "note": str}}`` (see the module docstring for the definitions).
+
+    >>> from types import SimpleNamespace as N
+    >>> d = compare_responses(N(f=[100.0, 0.0], s=0), N(f=[100.0, 1e-6], s=0), rtol=1e-9)
+    >>> d["f"]["abs"], d["f"]["rel"], d["f"]["exceeds"], d["s"]["exceeds"]
+    (1e-06, 1e-08, True, False)
+    """
+    ignore = list(ignore)
+    ru: dict[str, str] = {}
+    nu: dict[str, str] = {}
+    rec = flatten(recorded, "", ru)
+    cur = flatten(new, "", nu)
+    groups: dict[str, list[str]] = {}
+    for c in list(rec) + [c for c in cur if c not in rec]:
+        if ignore and matches(c, ignore):
+            continue
+        groups.setdefault(field_group(c), []).append(c)
+    out = {}
+    for g, cols in groups.items():
+        note = ""
+        missing = [c for c in cols if c not in rec or c not in cur]
+        if missing:
+            n_rec = sum(c in rec for c in cols)
+            n_new = sum(c in cur for c in cols)
+            out[g] = {"abs": math.inf, "rel": math.inf, "exceeds": True, "exact": False,
+                      "unit": ru.get(cols[0], nu.get(cols[0], "")),
+                      "note": f"{n_rec} values recorded, {n_new} returned"}
+            continue
+        is_float = all(_is_float(rec[c]) or _is_float(cur[c]) for c in cols)
+        if is_float:
+            a = [float(rec[c]) for c in cols]
+            b = [float(cur[c]) for c in cols]
+            dev = 0.0
+            for x, y in zip(a, b):
+                if math.isnan(x) and math.isnan(y):
+                    continue
+                d = abs(x - y)
+                dev = max(dev, d if not math.isnan(d) else math.inf)
+            scale = max((abs(x) for x in a if not math.isnan(x)), default=0.0)
+            rel = dev / scale if scale > 0 else (0.0 if dev == 0 else math.inf)
+            exceeds = dev > atol and rel > rtol
+            out[g] = {"abs": dev, "rel": rel, "exceeds": exceeds, "exact": False,
+                      "unit": ru.get(cols[0], ""), "note": note}
+        else:
+            differ = [c for c in cols if rec[c] != cur[c]]
+            dev = 0.0
+            for c in differ:
+                if isinstance(rec[c], (int, float)) and isinstance(cur[c], (int, float)):
+                    dev = max(dev, abs(float(rec[c]) - float(cur[c])))
+                else:
+                    dev = math.inf
+            out[g] = {"abs": dev, "rel": math.nan if not differ else math.inf,
+                      "exceeds": bool(differ), "exact": True, "unit": ru.get(cols[0], ""),
+                      "note": (f"{differ[0]}: recorded {rec[differ[0]]!r}, got {cur[differ[0]]!r}"
+                               if differ else "")}
+    return out
+
+
+def find_event_topic(bag: Bag, service: str | None = None) -> str:
+    """The recorded ``<service>/_service_event`` topic to verify against."""
+    bag.read_all_records()
+    events = sorted({c.topic for c in bag.channels.values()
+                     if c.topic.endswith(EVENT_SUFFIX) and c.type_name.endswith("_Event")})
+    if service is not None:
+        want = service.rstrip("/") + EVENT_SUFFIX
+        if not want.startswith("/"):
+            want = "/" + want
+        if want in events:
+            return want
+    if len(events) == 1:
+        return events[0]
+    raise ValueError(f"bag {str(bag.mcap_path)!r}: "
+                     + (f"service event topics {events}: name one with --event-topic"
+                        if events else "no service event topic recorded (was introspection on?)"))
+
+
+def verify(bag_path, service: str | None = None, event_topic: str | None = None,
+           rtol: float = 1e-9, atol: float = 0.0, ignore: Iterable[str] = (),
+           timeout: float = 30.0, call_timeout: float = 10.0, max_requests: int | None = None,
+           progress=None) -> VerifyResult:
+    """Re-send the recorded requests to ``service`` and compare (module docstring).
+
+    ``service`` defaults to the recorded service (the event topic without its
+    suffix). Creates and shuts down its own rclpy context.
+
+    Raises
+    ------
+    ValueError
+        No event topic, no recorded request, bad tolerances, or the service is not
+        available within ``timeout`` s or a call gets no answer within ``call_timeout`` s.
+    """
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+
+    from .typesupport import service_class
+
+    if not (rtol >= 0 and atol >= 0):
+        raise ValueError(f"tolerances rtol = {rtol!r}, atol = {atol!r}: expected >= 0")
+    bag = Bag(bag_path, decoder="rclpy")
+    topic = event_topic or find_event_topic(bag, service)
+    ch = next((c for c in bag.channels.values() if c.topic == topic), None)
+    if ch is None:
+        raise ValueError(f"--event-topic {topic!r}: not in the bag")
+    srv_type = ch.type_name[: -len("_Event")]
+    service = service or topic[: -len(EVENT_SUFFIX)]
+    exchanges = service_exchanges(bag, topic)
+    if not exchanges:
+        raise ValueError(f"{topic}: no recorded request with contents (introspection CONTENTS needed)")
+    if max_requests is not None:
+        exchanges = exchanges[:max_requests]
+    result = VerifyResult(service, topic, rtol, atol, n_recorded=len(exchanges))
+    cls = service_class(srv_type)
+
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("tribosim_bag_verify", context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    try:
+        client = node.create_client(cls, service)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise ValueError(f"--service {service!r}: not available within {timeout} s")
+        t0 = time.monotonic()
+        for k, ex in enumerate(exchanges):
+            if ex.response is None:
+                result.n_without_response += 1
+                continue
+            fut = client.call_async(ex.request)
+            deadline = time.monotonic() + call_timeout
+            while not fut.done():
+                if time.monotonic() > deadline:
+                    raise ValueError(f"--service {service!r}: no answer to request {k} within "
+                                     f"{call_timeout} s")
+                executor.spin_once(timeout_sec=0.01)
+            new = fut.result()
+            step = _step_of(ex.request, k)
+            for g, d in compare_responses(ex.response, new, rtol, atol, ignore).items():
+                f = result.fields.setdefault(g, FieldDeviation(g, d["unit"], d["exact"]))
+                f.max_abs = max(f.max_abs, d["abs"])
+                if not (isinstance(d["rel"], float) and math.isnan(d["rel"])):
+                    f.max_rel = max(f.max_rel, d["rel"])
+                if d["exceeds"]:
+                    f.n_exceed += 1
+                    if f.first_exceed_step is None:
+                        f.first_exceed_step = step
+                        f.note = f.note or d["note"]
+                    if result.first_exceed_step is None or result.first_exceed_step == step:
+                        result.first_exceed_step = step
+                        result.first_exceed_fields.append(g)
+            result.n_compared += 1
+            if progress is not None:
+                progress(k)
+        result.wall_s = time.monotonic() - t0
+        return result
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+
+
+def _step_of(request: Any, k: int) -> int:
+    kin = getattr(request, "kinematics", None)
+    step = getattr(kin, "step", None) if kin is not None else None
+    return int(step) if step is not None else k

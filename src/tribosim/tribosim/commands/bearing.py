@@ -1,0 +1,59 @@
+"""``tribosim bearing``: quasi-static analysis of one bearing at one load and speed.
+
+Example::
+
+    tribosim bearing --speed 12500 --load 0 1500 --model lubricated
+
+Speed in rpm and load in N at the edge (converted to rad/s here); prints the
+equilibrium displacement (um), the bearing stiffness (N/m and N/um) and the
+per-roller table (angle deg, Q N, h um, delta um, K_c and K_EHL N/um, lambda).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--speed", type=float, required=True, metavar="RPM",
+                        help="shaft (inner race) speed, rpm")
+    parser.add_argument("--load", type=float, nargs=2, required=True, metavar=("FY", "FZ"),
+                        help="radial load on the inner race along +y and +z, N")
+    parser.add_argument("--model", choices=("dry", "lubricated"), default=None,
+                        help="bearing model (default: simulation.model of the config)")
+    parser.add_argument("--config", default=None, metavar="FILE",
+                        help="configuration file (default: the paper preset)")
+    parser.add_argument("--clearance", type=float, default=None, metavar="C",
+                        help="override bearing.radial_clearance, m (negative = preload, "
+                             "write --clearance=-2e-6 for the study's 2 um interference)")
+    parser.add_argument("--rule", choices=("maintain_contact", "separate"), default=None,
+                        help="override film_solver.unloaded_rule")
+    parser.add_argument("--shaft-angle", type=float, default=0.0, metavar="DEG",
+                        help="shaft angle, deg (positions the roller set; default 0)")
+    parser.add_argument("--csv", default=None, metavar="FILE",
+                        help="also write the per-roller table (SI units) to FILE")
+
+
+def run(args: argparse.Namespace) -> int:
+    from tribo_bearing_node.bearing import BearingModel
+    from tribo_bearing_node.parameters import BearingParameters
+    from tribo_bearing_node.quasi_static import solve_quasi_static
+
+    from tribosim.config import RPM, load_config
+
+    if not math.isfinite(args.speed) or args.speed < 0.0:
+        raise ValueError(f"--speed = {args.speed!r}: expected a speed >= 0 rpm")
+    cfg = load_config(args.config)
+    params = BearingParameters.from_config(cfg.raw)
+    if args.clearance is not None:
+        params = params.replace("bearing", radial_clearance=args.clearance)
+    if args.rule is not None:
+        params = params.replace("film_solver", unloaded_rule=args.rule)
+    model_name = args.model or cfg.simulation.model
+    model = BearingModel(params, model_name)
+    result = solve_quasi_static(model, args.load[0], args.load[1], args.speed * RPM,
+                                shaft_angle=math.radians(args.shaft_angle))
+    print(result)
+    if args.csv:
+        print(f"\nper-roller table written to {result.to_csv(args.csv)}")
+    return 0 if result.converged else 1

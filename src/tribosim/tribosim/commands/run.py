@@ -1,0 +1,114 @@
+"""``tribosim run``: run the co-simulation, in-process (``embedded``) or over ROS 2.
+
+Example::
+
+    tribosim run --transport embedded --speed 12500 --model lubricated --duration 0.05
+
+Speed in rpm at the edge. The embedded transport runs :class:`tribosim.cosim.
+CoSimulation` (fused numba loop by default, ``--path provider`` for the per-step
+provider protocol the ROS transport uses) and writes into ``<out>/<run name>/``:
+``timeseries.csv`` (+ ``timeseries_rollers.csv``), ``result.npz``, ``result.png``
+and ``summary.json``; it prints the steady-state summary (last half of the run).
+``--transport ros`` starts the ROS 2 nodes (``tribosim.ros_run``).
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import math
+from pathlib import Path
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--transport", choices=("embedded", "ros"), default="embedded",
+                        help="in-process (embedded, default) or ROS 2 nodes (ros)")
+    parser.add_argument("--speed", type=float, default=None, metavar="RPM",
+                        help="shaft speed, rpm (default simulation.speed)")
+    parser.add_argument("--model", choices=("dry", "lubricated"), default=None,
+                        help="bearing model (default simulation.model)")
+    parser.add_argument("--duration", type=float, default=None, metavar="S",
+                        help="simulated time, s (default simulation.duration)")
+    parser.add_argument("--time-step", type=float, default=None, metavar="S",
+                        help="integration time step, s (default simulation.time_step)")
+    parser.add_argument("--config", default=None, metavar="FILE",
+                        help="configuration file (default: the paper preset)")
+    parser.add_argument("--out", default="out", metavar="DIR",
+                        help="output folder (default out/); files go to DIR/NAME/")
+    parser.add_argument("--name", default=None, metavar="NAME",
+                        help="run name (default <timestamp>_<model>_<rpm>rpm)")
+    parser.add_argument("--path", choices=("auto", "fused", "provider"), default="auto",
+                        help="embedded: fused numba loop or per-step providers (default auto)")
+    parser.add_argument("--steady-fraction", type=float, default=0.5, metavar="F",
+                        help="summary over the last F of the run (default 0.5)")
+    parser.add_argument("--progress", action="store_true", help="show a progress bar")
+    parser.add_argument("--no-record", action="store_true",
+                        help="ros: do not record a bag")
+    parser.add_argument("--timeout", type=float, default=2.0, metavar="S",
+                        help="ros: peer silence timeout, s (default 2)")
+
+
+def _config_with_overrides(args: argparse.Namespace):
+    from tribosim.config import RPM, Config, load_config
+
+    cfg = load_config(args.config)
+    sim = dict(cfg.raw.get("simulation", {}))
+    if args.speed is not None:
+        if not (math.isfinite(args.speed) and args.speed > 0.0):
+            raise ValueError(f"--speed = {args.speed!r}: expected a speed > 0 rpm")
+        sim["speed"] = args.speed * RPM
+    if args.model is not None:
+        sim["model"] = args.model
+    if args.duration is not None:
+        sim["duration"] = args.duration
+    if args.time_step is not None:
+        sim["time_step"] = args.time_step
+    raw = {**cfg.raw, "simulation": sim}
+    return Config(raw, cfg.path)
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = _config_with_overrides(args)
+    if args.transport == "ros":
+        return _run_ros(cfg, args)
+    from tribosim.config import RPM
+    from tribosim.cosim import CoSimulation
+
+    sim = cfg.simulation
+    name = args.name or (f"{_dt.datetime.now().strftime('%Y%m%d_%H%M%S')}_{sim.model}_"
+                         f"{sim.speed / RPM:.0f}rpm")
+    run_dir = Path(args.out) / name
+    cs = CoSimulation(cfg)
+    print(f"embedded co-simulation: {sim.model} model, {sim.speed / RPM:.0f} rpm, "
+          f"{sim.duration} s in steps of {sim.time_step} s, {cs.driver.system.n_dof} shaft DOFs")
+    res = cs.run(sim.duration, progress=args.progress, path=args.path)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    res.to_csv(run_dir / "timeseries.csv")
+    res.to_npz(run_dir / "result.npz")
+    res.plot(run_dir / "result.png")
+    res.write_summary_json(run_dir / "summary.json", args.steady_fraction)
+    print(res.summary_text(args.steady_fraction))
+    print(f"({res.metadata['path']} path) results written to {run_dir}/: timeseries.csv, "
+          f"timeseries_rollers.csv, result.npz, result.png, summary.json")
+    return 0
+
+
+def _run_ros(cfg, args: argparse.Namespace) -> int:
+    try:
+        from tribosim.ros_run import run_ros
+    except ImportError as exc:
+        print(f"tribosim run: error: --transport ros is not available ({exc}); "
+              f"use --transport embedded")
+        return 2
+    result = run_ros(cfg, run_name=args.name, record=not args.no_record,
+                     timeout=args.timeout)
+    if result.returncode != 0:
+        print(f"tribosim run: ROS co-simulation failed (exit {result.returncode}): "
+              f"{result.message}")
+        return int(result.returncode)
+    print(f"ROS co-simulation done in {result.wall_s:.2f} s (start-up {result.startup_s:.2f} s);"
+          f" results in {result.run_dir}" + (f", bag {result.bag_dir}" if result.bag_dir else ""))
+    if result.result_file.is_file():
+        from tribosim.cosim_result import CoSimResult
+
+        print(CoSimResult.from_npz(result.result_file).summary_text(args.steady_fraction))
+    return 0

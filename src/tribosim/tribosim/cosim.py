@@ -1,0 +1,141 @@
+"""The in-process co-simulation: excitation + flexible shaft + two bearings.
+
+The three models are coupled through the same interfaces the ROS nodes use: a
+bearing-force provider (``compute(kinematics) -> forces``, default the bearing
+model :class:`tribo_bearing_node.bearing.BearingModel`) and an excitation provider
+(``sample(step, time)``, default :class:`excitation_node.excitation_model.
+Excitation`); the shaft side is :class:`shaft_dynamics_node.cosim_driver.CoSimDriver`
+(DESIGN.md 1, per-step sequence there).
+
+Two ways to run the same steps, bit-identical (tested):
+
+* ``path="provider"`` -- the per-step Python protocol, exactly what the ROS shaft
+  node runs with ROS-backed providers;
+* ``path="fused"`` -- one numba loop calling the bearing kernel directly (needs the
+  default in-process bearing model and an excitation with ``evaluate``).
+
+``path="auto"`` (default) takes the fused loop when it can.
+
+Example
+-------
+>>> from tribosim.cosim import CoSimulation                     # doctest: +SKIP
+>>> res = CoSimulation(model="lubricated", speed=12500 * RPM).run(0.05)  # doctest: +SKIP
+>>> res.to_csv("out/run/timeseries.csv"); res.plot("out/run/result.png")  # doctest: +SKIP
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from .config import Config, load_config
+from .cosim_result import CoSimResult
+
+PATHS = ("auto", "fused", "provider")
+
+
+def _raw_of(config: Config | dict | str | Path | None) -> tuple[dict[str, Any], Path | None]:
+    if config is None or isinstance(config, (str, Path)):
+        cfg = load_config(config)
+        return cfg.raw, cfg.path
+    if isinstance(config, Config):
+        return config.raw, config.path
+    if isinstance(config, dict):
+        return config, None
+    raise ValueError(f"config = {config!r}: expected a Config, a dict of sections or a path")
+
+
+class CoSimulation:
+    """Shaft on two bearings driven by the excitation, in one process.
+
+    Parameters
+    ----------
+    config : Config, dict, path or None
+        Configuration (default: the paper preset).
+    model : {"dry", "lubricated"}, optional
+        Bearing model (default ``simulation.model``).
+    bearing_provider : BearingForceProvider, optional
+        Default: ``BearingModel(BearingParameters.from_config(raw), model)``. A custom
+        provider is also used for the static initial state.
+    excitation_provider : ExcitationProvider, optional
+        Default: ``Excitation.from_config(raw, speed=speed)``. A custom provider's
+        mean over one revolution (``evaluate`` or ``sample``) sets the static load.
+    speed : float, optional
+        Shaft speed, rad/s (default ``simulation.speed``).
+    time_step : float, optional
+        s (default ``simulation.time_step``).
+    integrator : IntegratorParameters, optional
+        Default from section ``integrator``.
+    """
+
+    def __init__(self, config: Config | dict | str | Path | None = None, model: str | None = None,
+                 bearing_provider=None, excitation_provider=None, *, speed: float | None = None,
+                 time_step: float | None = None, integrator=None):
+        from shaft_dynamics_node.cosim_driver import CoSimDriver
+
+        self.raw, self.config_path = _raw_of(config)
+        if model is not None and model not in ("dry", "lubricated"):
+            raise ValueError(f"model = {model!r}: expected 'dry' or 'lubricated'")
+        self._driver_args = dict(model=model, speed=speed, time_step=time_step,
+                                 integrator=integrator)
+        probe = CoSimDriver(self.raw, **self._driver_args)
+        self.model = probe.model
+        self.speed = probe.speed
+        self.time_step = probe.time_step
+        self.default_duration = probe.duration
+        self._custom_bearings = bearing_provider is not None
+        self._custom_excitation = excitation_provider is not None
+        self.bearing_provider = bearing_provider or probe.local_bearing_model()
+        if excitation_provider is None:
+            from excitation_node.excitation_model import Excitation
+
+            base = self.config_path.parent if self.config_path else None
+            excitation_provider = Excitation.from_config(self.raw, speed=self.speed,
+                                                         base_dir=base)
+        self.excitation_provider = excitation_provider
+        self.driver = probe
+
+    def can_fuse(self) -> bool:
+        """Whether the fused loop applies (default bearing model, vectorised excitation)."""
+        from tribo_bearing_node.bearing import BearingModel
+
+        return (isinstance(self.bearing_provider, BearingModel)
+                and hasattr(self.excitation_provider, "evaluate"))
+
+    def run(self, duration: float | None = None, progress: bool = False,
+            path: str = "auto") -> CoSimResult:
+        """Run from the initial state for ``duration`` s (default ``simulation.duration``).
+
+        Parameters
+        ----------
+        duration : float, optional
+            s.
+        progress : bool
+            Progress bar.
+        path : {"auto", "fused", "provider"}
+
+        Returns
+        -------
+        CoSimResult
+        """
+        from shaft_dynamics_node.cosim_driver import CoSimDriver
+
+        if path not in PATHS:
+            raise ValueError(f"path = {path!r}: expected one of {list(PATHS)}")
+        if path == "fused" and not self.can_fuse():
+            raise ValueError("path = 'fused': needs the in-process BearingModel as bearing "
+                             "provider and an excitation with evaluate(); use 'provider'")
+        drv = CoSimDriver(self.raw, duration=duration, **self._driver_args)
+        self.driver = drv
+        mean = drv.mean_excitation(self.excitation_provider)
+        static_b = self.bearing_provider
+        if path == "provider" or (path == "auto" and not self.can_fuse()):
+            hist = drv.run(self.bearing_provider, self.excitation_provider, progress=progress,
+                           static_bearings=static_b, mean_exc=mean)
+            used = "provider"
+        else:
+            hist = drv.run_fused(self.bearing_provider, self.excitation_provider,
+                                 progress=progress, mean_exc=mean)
+            used = "fused"
+        meta = drv.metadata()
+        meta["path"] = used
+        return CoSimResult.from_history(hist, meta)

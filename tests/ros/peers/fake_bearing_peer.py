@@ -1,0 +1,67 @@
+"""A stand-in bearing service for the recorder and bag tests.
+
+Serves ComputeBearingForces with a linear spring-damper law per bearing,
+F_y = -k y - c ydot, F_z = -k z - c zdot, K_b = k I, C_b = c I, with service
+introspection in CONTENTS mode (so every request and response appears on
+``SERVICE/_service_event``), and prints READY once the service exists.
+
+Usage: python fake_bearing_peer.py SERVICE STIFFNESS DAMPING [--no-introspection]
+       (k in N/m, c in N s/m)
+"""
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.service_introspection import ServiceIntrospectionState
+from tribo_interfaces.msg import RollerStates
+from tribo_interfaces.srv import ComputeBearingForces
+
+
+def respond(request, response, k, c):
+    kin = request.kinematics
+    f = response.forces
+    f.header = kin.header
+    f.step = kin.step
+    n = len(kin.y)
+    f.force_y = [-k * y - c * v for y, v in zip(kin.y, kin.ydot)]
+    f.force_z = [-k * z - c * v for z, v in zip(kin.z, kin.zdot)]
+    f.stiffness = [k, 0.0, 0.0, k] * n
+    f.damping = [c, 0.0, 0.0, c] * n
+    f.film_iterations = [3] * n
+    f.film_converged = [True] * n
+    f.min_film_thickness = [1.0e-6] * n
+    f.max_contact_force = [abs(v) for v in f.force_y]
+    if request.want_rollers:
+        f.rollers = [RollerStates(bearing_index=b, angle=[0.1 * j for j in range(17)],
+                                  contact_force=[float(j) for j in range(17)])
+                     for b in range(n)]
+    f.status = f.STATUS_OK
+    return response
+
+
+def main():
+    service, k, c = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+    rclpy.init()
+    node = rclpy.create_node("fake_bearing")
+    srv = node.create_service(ComputeBearingForces, service,
+                              lambda req, resp: respond(req, resp, k, c))
+    if "--no-introspection" not in sys.argv:
+        srv.configure_introspection(node.get_clock(),
+                                    QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE),
+                                    ServiceIntrospectionState.CONTENTS)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    print("READY", flush=True)
+    try:
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,200 @@
+"""The ROS 2 co-simulation end to end: four processes in lockstep, recorded.
+
+- the ROS run and the in-process run of the same configuration give the same time
+  histories (relative difference <= 1e-9; in fact bit-identical);
+- the bag holds every step's kinematics and excitation and every request/response
+  pair of the bearing service, decodes completely with mcap-ros2-support and with
+  rclpy's deserialiser, and its metadata.yaml matches the file;
+- the bearing node killed mid-run: the master exits non-zero within the timeout
+  naming it, and the bag written so far decodes.
+"""
+from __future__ import annotations
+
+import collections
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from mcap.reader import make_reader
+
+from tribosim.config import Config, load_config
+from tribosim.cosim import CoSimulation
+from tribosim.cosim_result import CoSimResult
+from tribosim.processes import NodeProcess, executable
+from tribosim.ros_run import run_ros, write_run_files
+
+pytestmark = pytest.mark.ros
+
+N_STEPS = 400          # 2 ms of simulated time at 5 us
+DECIMATION = 50        # per-roller states every 50 steps
+
+
+def _config(duration: float) -> Config:
+    cfg = load_config()
+    sim = {**cfg.raw["simulation"], "duration": duration, "roller_decimation": DECIMATION}
+    return Config({**cfg.raw, "simulation": sim}, cfg.path)
+
+
+@pytest.fixture(scope="module")
+def ros_run(tmp_path_factory):
+    """One recorded ROS run in a scratch directory (bags/ and out/ land there)."""
+    work = tmp_path_factory.mktemp("rosrun")
+    cwd = os.getcwd()
+    os.chdir(work)
+    try:
+        cfg = _config(N_STEPS * 5e-6)
+        res = run_ros(cfg, run_name="lockstep", record=True, quiet=True)
+    finally:
+        os.chdir(cwd)
+    assert res.returncode == 0, res.message
+    return cfg, work / res.run_dir, work / res.bag_dir
+
+
+def _mcap(bag_dir: Path) -> Path:
+    files = sorted(bag_dir.glob("*.mcap"))
+    assert len(files) == 1
+    return files[0]
+
+
+def test_ros_run_equals_in_process_run(ros_run):
+    cfg, run_dir, _ = ros_run
+    ros = CoSimResult.from_npz(run_dir / "result.npz").columns()
+    local = CoSimulation(cfg).run(cfg.simulation.duration, path="provider").columns()
+    assert set(ros) == set(local)
+    for name, ref in local.items():
+        ref, got = np.asarray(ref), np.asarray(ros[name])
+        assert got.shape == ref.shape, name
+        if np.issubdtype(ref.dtype, np.floating):
+            scale = np.maximum(np.abs(ref), np.finfo(float).tiny)
+            finite = np.isfinite(ref)
+            assert np.array_equal(np.isfinite(got), finite), name
+            rel = np.abs(got[finite] - ref[finite]) / scale[finite]
+            assert rel.max(initial=0.0) <= 1e-9, f"{name}: relative difference {rel.max()}"
+        else:
+            assert np.array_equal(got, ref), name
+
+
+def get_message(type_name: str):
+    """``pkg/msg/Name`` or ``pkg/srv/Name_Event`` -> the generated Python class."""
+    import importlib
+
+    pkg, kind, name = type_name.split("/")
+    module = importlib.import_module(f"{pkg}.{kind}")
+    if kind == "srv" and name.endswith(("_Event", "_Request", "_Response")):
+        base, part = name.rsplit("_", 1)
+        return getattr(getattr(module, base), part)
+    return getattr(module, name)
+
+
+def _raw_messages(mcap_path: Path):
+    with open(mcap_path, "rb") as f:
+        for schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            yield schema, channel, message
+
+
+def test_bag_holds_every_step_and_exchange(ros_run):
+    from rclpy.serialization import deserialize_message
+
+    _, _, bag_dir = ros_run
+    steps = collections.defaultdict(list)
+    events = collections.Counter()
+    types = {}
+    for schema, channel, message in _raw_messages(_mcap(bag_dir)):
+        assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
+        types[channel.topic] = schema.name
+        msg = deserialize_message(message.data, get_message(schema.name))   # rclpy decodes all
+        if channel.topic in ("/bearing_kinematics", "/excitation_state", "/roller_states"):
+            steps[channel.topic].append(msg.step)
+        elif channel.topic.endswith("/_service_event"):
+            body = msg.request[0].kinematics if msg.request else msg.response[0].forces
+            events[(body.step, msg.info.event_type)] += 1
+    # step 0 is the initial state's evaluation, then one exchange per step
+    every = list(range(N_STEPS + 1))
+    assert sorted(steps["/bearing_kinematics"]) == every
+    assert sorted(steps["/excitation_state"]) == every
+    assert sorted(steps["/roller_states"]) == list(range(DECIMATION, N_STEPS + 1, DECIMATION))
+    from service_msgs.msg import ServiceEventInfo
+    for step in every:
+        assert events[(step, ServiceEventInfo.REQUEST_RECEIVED)] == 1, step
+        assert events[(step, ServiceEventInfo.RESPONSE_SENT)] == 1, step
+    assert types["/compute_bearing_forces/_service_event"] == \
+        "tribo_interfaces/srv/ComputeBearingForces_Event"
+
+
+def test_bag_decodes_with_mcap_ros2_support(ros_run):
+    from tribosim.bag.reader import Bag
+
+    _, _, bag_dir = ros_run
+    bag = Bag(bag_dir, decoder="mcap")
+    counts = collections.Counter()
+    for m in bag.messages():
+        assert m.message is not None
+        counts[m.topic] += 1
+    assert bag.status.complete
+    assert counts["/bearing_kinematics"] == N_STEPS + 1
+    assert counts["/compute_bearing_forces/_service_event"] == 2 * (N_STEPS + 1)
+
+
+def test_metadata_yaml_matches_the_file(ros_run):
+    _, _, bag_dir = ros_run
+    meta = yaml.safe_load((bag_dir / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    counts = collections.Counter()
+    log_times = []
+    for _, channel, message in _raw_messages(_mcap(bag_dir)):
+        counts[channel.topic] += 1
+        log_times.append(message.log_time)
+    assert meta["storage_identifier"] == "mcap"
+    assert meta["message_count"] == sum(counts.values())
+    listed = {t["topic_metadata"]["name"]: t["message_count"]
+              for t in meta["topics_with_message_count"]}
+    assert listed == dict(counts)
+    assert meta["starting_time"]["nanoseconds_since_epoch"] == min(log_times)
+    assert meta["duration"]["nanoseconds"] == max(log_times) - min(log_times)
+    assert meta["relative_file_paths"] == [_mcap(bag_dir).name]
+
+
+def test_bearing_node_killed_mid_run(tmp_path):
+    """The master stops within the timeout naming the bearing node; the bag decodes."""
+    cfg = _config(2.0)  # far longer than the test lets it run
+    config_file, params = write_run_files(cfg, tmp_path)
+    ros = ["--ros-args", "--params-file", str(params), "-p", "use_sim_time:=true"]
+    bag_dir = tmp_path / "bag"
+    procs = {}
+
+    def start(name, argv):
+        procs[name] = NodeProcess(name, argv, tmp_path / f"{name}.log")
+        return procs[name]
+
+    try:
+        start("recorder", [executable("recorder"), "--bag", str(bag_dir), "--config",
+                           str(config_file), *ros])
+        bearing = start("bearing_service", [executable("bearing_service"), *ros])
+        start("excitation", [executable("excitation"), *ros, "-p", "expected_subscribers:=2"])
+        master = start("shaft_dynamics", [executable("shaft_dynamics"), *ros, "-p", "timeout:=2.0",
+                                          "-p", "wait_for_recorder:=true"])
+        deadline = time.monotonic() + 90
+        while "STEP0" not in master.tail(50):
+            assert master.proc.poll() is None, master.tail()
+            assert time.monotonic() < deadline, "master never started stepping"
+            time.sleep(0.05)
+        time.sleep(0.5)  # let it run some hundred steps
+        assert master.proc.poll() is None, "run ended before the kill"
+        bearing.proc.kill()
+        killed = time.monotonic()
+        rc = master.wait(timeout=30)
+        stopped_after = time.monotonic() - killed
+        assert rc not in (0, None), f"master exit code {rc}"
+        assert stopped_after < 2.0 + 3.0, f"master took {stopped_after:.1f} s to stop"
+        assert "bearing" in master.tail(5) and "2.0 s" in master.tail(5), master.tail(5)
+    finally:
+        for name in ("shaft_dynamics", "excitation", "bearing_service", "recorder"):
+            if name in procs:
+                procs[name].stop()
+    from tribosim.bag.reader import Bag
+
+    bag = Bag(bag_dir, decoder="mcap")
+    n = sum(1 for m in bag.messages(["/bearing_kinematics"]) if m.message is not None)
+    assert n > 10, f"only {n} kinematics messages recorded"

@@ -1,0 +1,293 @@
+"""Race force and analytic tangents of the bearing: finite differences, signs, symmetry,
+separation, damping, and the provider interface (compute / roller_states)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tribo_bearing_node.bearing import (OUT_LENGTH, R_DELTA, R_KA, R_P, R_Q, BearingModel,
+                                        evaluate_bearing)
+from tribo_bearing_node.interface import (STATUS_NOT_CONVERGED, STATUS_OK,
+                                          BearingKinematicsSample)
+
+RPM = 2.0 * math.pi / 60.0
+W = 12500 * RPM
+
+MODELS = {
+    "dry flat": ("dry", {}),
+    "dry circular": ("dry", {"contact": {"crown": "circular", "crown_drop": 5e-6}}),
+    "dry preload lundberg": ("dry", {"contact": {"load_deflection": "lundberg"},
+                                     "bearing": {"radial_clearance": -2e-6}}),
+    "lubricated flat": ("lubricated", {}),
+    "lubricated clearance log-crown lundberg": (
+        "lubricated", {"contact": {"crown": "logarithmic", "crown_drop": 10e-6,
+                                   "load_deflection": "lundberg"},
+                       "bearing": {"radial_clearance": 3e-6}}),
+    "lubricated separate rule": ("lubricated", {"film_solver": {"unloaded_rule": "separate",
+                                                                "film_cutoff_load": 20.0}}),
+}
+
+STATES = [  # y, z (m), ydot, zdot (m/s), shaft angle (rad)
+    (1e-6, 3e-6, 0.01, -0.02, 0.3),          # loaded
+    (0.0, 12e-6, 0.0, 0.05, 0.0),            # large displacement: dry rollers separate
+    (-4e-6, -1e-6, -0.003, 0.002, 1.7),      # other quadrant
+    (2.3e-7, -3.1e-7, 0.0, 0.0, 5.0),        # small displacement, at rest
+    (0.0, -25e-6, 0.02, 0.0, 0.1),           # beyond the film: rollers leave the zone
+]
+
+
+def _force(model, y, z, yd, zd, angle, speed=W):
+    return model.evaluate(y, z, yd, zd, speed, angle)[:2]
+
+
+def _fd_tangents(model, state, speed=W, hq=1e-11, hv=1e-6):
+    y, z, yd, zd, angle = state
+    k = np.empty((2, 2))
+    c = np.empty((2, 2))
+    for i, (dy, dz) in enumerate(((hq, 0.0), (0.0, hq))):
+        fp = _force(model, y + dy, z + dz, yd, zd, angle, speed)
+        fm = _force(model, y - dy, z - dz, yd, zd, angle, speed)
+        k[:, i] = -(fp - fm) / (2 * hq)
+    for i, (dy, dz) in enumerate(((hv, 0.0), (0.0, hv))):
+        fp = _force(model, y, z, yd + dy, zd + dz, angle, speed)
+        fm = _force(model, y, z, yd - dy, zd - dz, angle, speed)
+        c[:, i] = -(fp - fm) / (2 * hv)
+    return k, c
+
+
+def _kink_margin(model, state, speed=W):
+    """Smallest distance (m of deformation or approach) from the state to a kink of the
+    force: a slice entering contact, the clip of Q + F_d at zero, the separate rule's
+    cut-off load."""
+    y, z, yd, zd, angle = state
+    tab = model.rollers_table(y, z, yd, zd, speed, angle)
+    crown = model.kernel_crown
+    lub = model.model == "lubricated"
+    rule = model.params.film_solver.unloaded_rule
+    gaps = np.abs(tab[:, R_DELTA][:, None] - crown[None, :])
+    if lub and rule == "maintain_contact":
+        # the film holds delta > min(crown): those slices never leave contact
+        gaps = gaps[:, crown > crown.min()]
+    margins = [gaps.min()] if gaps.size else []
+    q, ka, th = tab[:, R_Q], tab[:, R_KA], tab[:, 0]
+    # the clip of Q + F_d at 0 (F_d = f_damp k_a adot), in approach: |Q + F_d| / k_a
+    fd = model.params.bearing.damping_factor * ka * (yd * np.sin(th) + zd * np.cos(th))
+    loaded = ka > 0.0
+    if np.any(loaded):
+        margins.append(np.min(np.abs(q[loaded] + fd[loaded]) / ka[loaded]))
+    if lub and rule == "separate":
+        qcut = model.params.film_solver.film_cutoff_load
+        margins.append(np.min(np.abs(q - qcut)) / 1e8)       # N / (N/m of a light roller)
+    return min(margins) if margins else math.inf
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_tangents_equal_central_differences(make_model, name):
+    kind, sections = MODELS[name]
+    model = make_model(kind, **sections)
+    for speed in (1000 * RPM, W):
+        for state in STATES:
+            assert _kink_margin(model, state, speed) > 1e-9, "state too close to a kink"
+            out = model.evaluate(*state[:4], speed, state[4])
+            k = out[2:6].reshape(2, 2)
+            c = out[6:10].reshape(2, 2)
+            k_fd, c_fd = _fd_tangents(model, state, speed)
+            scale_k = max(np.abs(k).max(), 1.0)
+            scale_c = max(np.abs(c).max(), 1e-3)
+            assert np.abs(k - k_fd).max() <= 1e-5 * scale_k, (name, state, k, k_fd)
+            assert np.abs(c - c_fd).max() <= 1e-5 * scale_c, (name, state, c, c_fd)
+
+
+@pytest.mark.parametrize("kind, sections", [("dry", {}),
+                                            ("dry", {"contact": {"crown": "circular",
+                                                                 "crown_drop": 5e-6}}),
+                                            ("lubricated", {"film_solver": {
+                                                "unloaded_rule": "separate",
+                                                "film_cutoff_load": 20.0}})])
+def test_tangents_near_the_separation_edge(make_model, kind, sections):
+    """A roller 10 nm (of deformation) inside its separation edge, FD step 10 pm."""
+    model = make_model(kind, **sections)
+    p = model.params
+    z = 4e-6
+    dm, d = p.bearing.pitch_diameter, p.bearing.roller_diameter
+    c_min = float(model.kernel_crown.min())
+    for side in (+1.0, -1.0):
+        edge_delta = c_min + side * 1e-8     # just loaded / just separated
+        if kind == "dry":
+            a_needed = 2.0 * (edge_delta + p.bearing.radial_clearance)
+        else:
+            # separate rule: the roller separates at s = c_min - h_max
+            from tribo_bearing_node.film import dowson_toyoda_central, entrainment_speed
+            u = entrainment_speed(W, dm, d)
+            h_max = dowson_toyoda_central(p.film_solver.film_cutoff_load, u,
+                                          p.lubricant.dynamic_viscosity,
+                                          p.lubricant.pressure_viscosity, p.reduced_modulus,
+                                          p.equivalent_radius, p.bearing.contact.active_length)
+            a_needed = 2.0 * (edge_delta - h_max + p.bearing.radial_clearance)
+            z = -1.5 * a_needed                 # put the edge roller in the upper half
+        theta = math.acos(a_needed / z)          # roller 0 there (y = 0)
+        angle = theta / (0.5 * (1.0 - d / dm))
+        state = (0.0, z, 0.0, 0.0, angle)
+        tab = model.rollers_table(0.0, z, 0.0, 0.0, W, angle)
+        assert (tab[0, R_Q] > 0.0) == (side > 0)
+        out = model.evaluate(0.0, z, 0.0, 0.0, W, angle)
+        k = out[2:6].reshape(2, 2)
+        k_fd, _ = _fd_tangents(model, state, W, hq=1e-11)
+        assert np.abs(k - k_fd).max() <= 1e-5 * np.abs(k).max()
+
+
+def test_displaced_shaft_is_pushed_back(make_model):
+    for kind in ("dry", "lubricated"):
+        model = make_model(kind)
+        for angle in (0.0, 0.4, 2.0):
+            fy, fz = _force(model, 2e-6, 0.0, 0.0, 0.0, angle)
+            assert fy < 0.0 and abs(fz) < 0.05 * abs(fy)
+            fy, fz = _force(model, 0.0, 2e-6, 0.0, 0.0, angle)
+            assert fz < 0.0 and abs(fy) < 0.05 * abs(fz)
+            fy, fz = _force(model, -1e-6, -1e-6, 0.0, 0.0, angle)
+            assert fy > 0.0 and fz > 0.0
+
+
+def test_centred_shaft_has_zero_force(make_model):
+    dry = make_model("dry")
+    out = dry.evaluate(0.0, 0.0, 0.0, 0.0, W, 0.7)
+    assert np.all(out[:10] == 0.0)            # every roller exactly at its edge
+    for model in (make_model("dry", bearing={"radial_clearance": -2e-6}),
+                  make_model("lubricated")):
+        out = model.evaluate(0.0, 0.0, 0.0, 0.0, W, 0.7)
+        q = out[13]
+        assert q > 100.0                       # preload or film: all rollers loaded
+        assert np.abs(out[:2]).max() < 1e-12 * model.roller_count * q
+        # symmetric load distribution: isotropic stiffness, no cross terms
+        k = out[2:6].reshape(2, 2)
+        assert k[0, 0] == pytest.approx(k[1, 1], rel=1e-12)
+        assert abs(k[0, 1]) < 1e-12 * k[0, 0]
+
+
+def test_race_force_is_the_sum_of_roller_forces(make_model):
+    model = make_model("lubricated")
+    y, z, yd, zd, angle = 1e-6, 3e-6, 0.01, -0.02, 0.3
+    tab = model.rollers_table(y, z, yd, zd, W, angle)
+    # roller angles follow the convention of DESIGN.md 2.1
+    b = model.params.bearing
+    cage = angle * (1 - b.roller_diameter / b.pitch_diameter) / 2
+    theta = b.cage_angle_offset + cage + 2 * np.pi * np.arange(b.roller_count) / b.roller_count
+    assert np.allclose(np.cos(tab[:, 0]), np.cos(theta), atol=1e-14)
+    assert np.allclose(np.sin(tab[:, 0]), np.sin(theta), atol=1e-14)
+    out = model.evaluate(y, z, yd, zd, W, angle)
+    assert out[0] == pytest.approx(-np.sum(tab[:, R_P] * np.sin(theta)), rel=1e-12)
+    assert out[1] == pytest.approx(-np.sum(tab[:, R_P] * np.cos(theta)), rel=1e-12)
+    # the damping part: the roller force differs from the contact force at speed
+    assert not np.allclose(tab[:, R_P], tab[:, R_Q])
+
+
+def test_damping_is_stiffness_proportional_at_rest(make_model):
+    # F_d = f_damp k_a adot: at zero velocity C = f_damp * K exactly (DESIGN.md 2.6)
+    for kind in ("dry", "lubricated"):
+        model = make_model(kind)
+        out = model.evaluate(1e-6, 3e-6, 0.0, 0.0, W, 0.3)
+        f = model.params.bearing.damping_factor
+        assert np.allclose(out[6:10], f * out[2:6], rtol=1e-13, atol=0)
+        # and no damping force at rest
+        tab = model.rollers_table(1e-6, 3e-6, 0.0, 0.0, W, 0.3)
+        assert np.array_equal(tab[:, R_P], tab[:, R_Q])
+
+
+def test_damping_force_opposes_the_velocity(make_model):
+    model = make_model("lubricated")
+    f0 = _force(model, 1e-6, 3e-6, 0.0, 0.0, 0.3)
+    f1 = _force(model, 1e-6, 3e-6, 0.0, 0.05, 0.3)
+    assert f1[1] < f0[1]
+
+
+def test_dry_rollers_opposite_a_large_load_separate_lubricated_stay_loaded(make_model):
+    from tribo_bearing_node.quasi_static import solve_quasi_static
+    dry = solve_quasi_static(make_model("dry"), 0.0, 5000.0, 21000 * RPM)
+    lub = solve_quasi_static(make_model("lubricated"), 0.0, 5000.0, 21000 * RPM)
+    opposite = np.cos(dry.rollers.angle) < -0.5
+    assert np.all(dry.rollers.contact_force[opposite] == 0.0)
+    assert np.all(dry.rollers.contact_stiffness[opposite] == 0.0)
+    assert np.all(lub.rollers.contact_force > 0.0)
+    assert np.all(lub.rollers.contact_stiffness > 0.0)
+
+
+def test_kernel_output_layout_and_roller_summary(make_model):
+    model = make_model("lubricated")
+    out = np.full(OUT_LENGTH, np.nan)
+    evaluate_bearing(1e-6, 3e-6, 0.01, -0.02, W, 0.3, model.kernel_params,
+                     model.kernel_crown, model.kernel_slice_x, out)
+    assert np.all(np.isfinite(out))
+    tab = model.rollers_table(1e-6, 3e-6, 0.01, -0.02, W, 0.3)
+    assert out[10] == tab[:, 9].max() and out[11] == 1.0
+    assert out[12] == tab[:, 2].min() and out[13] == tab[:, R_Q].max()
+    assert out[3] == out[4] and out[7] == out[8]        # symmetric tangents
+
+
+def _kin(n=2, **over):
+    base = dict(y=np.array([1e-6, -2e-6][:n]), z=np.array([3e-6, 1e-6][:n]),
+                ydot=np.zeros(n), zdot=np.array([0.01, 0.0][:n]), shaft_speed=np.full(n, W),
+                shaft_angle=np.array([0.2, 1.1][:n]))
+    base.update(over)
+    return BearingKinematicsSample(step=7, time=3.5e-5, **base)
+
+
+def test_compute_calls_the_kernel_per_bearing(make_model):
+    model = make_model("lubricated")
+    kin = _kin()
+    res = model.compute(kin, want_rollers=True)
+    assert res.status == STATUS_OK and res.message == "" and res.step == 7
+    assert res.force.shape == (2, 2) and res.stiffness.shape == (2, 2, 2)
+    for i in range(2):
+        out = np.empty(OUT_LENGTH)
+        evaluate_bearing(kin.y[i], kin.z[i], kin.ydot[i], kin.zdot[i], kin.shaft_speed[i],
+                         kin.shaft_angle[i], model.kernel_params, model.kernel_crown,
+                         model.kernel_slice_x, out)
+        assert np.array_equal(res.force[i], out[:2])
+        assert np.array_equal(res.stiffness[i].ravel(), out[2:6])
+        assert np.array_equal(res.damping[i].ravel(), out[6:10])
+        assert res.film_iterations[i] == int(out[10]) and res.film_converged[i]
+        assert res.min_film_thickness[i] == out[12] and res.max_contact_force[i] == out[13]
+        r = res.rollers[i]
+        assert r.bearing_index == i and r.contact_force.shape == (model.roller_count,)
+        r2 = model.roller_states(kin, i)
+        assert np.array_equal(r.contact_force, r2.contact_force)
+        assert np.array_equal(r.lambda_ratio, r2.film_thickness / 91.3e-9)
+    assert model.compute(kin).rollers is None
+
+
+def test_compute_reports_non_convergence_but_returns_forces(make_model):
+    model = make_model("lubricated", contact={"crown": "logarithmic", "crown_drop": 10e-6,
+                                              "load_deflection": "lundberg"},
+                       film_solver={"max_iterations": 1, "tolerance": 1e-12})
+    res = model.compute(_kin(1))
+    assert res.status == STATUS_NOT_CONVERGED
+    assert "max_iterations" in res.message and not res.film_converged[0]
+    assert np.all(np.isfinite(res.force))
+
+
+@pytest.mark.parametrize("field, value, match", [
+    ("y", np.array([np.nan, 0.0]), r"kinematics\.y\[0\] = nan"),
+    ("zdot", np.array([0.0, np.inf]), r"kinematics\.zdot\[1\] = inf"),
+    ("shaft_speed", np.array([W, -1.0]), r"kinematics\.shaft_speed\[1\] = -1\.0.*>= 0"),
+    ("z", np.zeros(3), r"kinematics\.z has 3 entries: expected 2"),
+    ("ydot", np.zeros((2, 1)), r"kinematics\.ydot has shape \(2, 1\)"),
+    ("shaft_angle", ["a", "b"], r"kinematics\.shaft_angle = \['a', 'b'\]"),
+])
+def test_compute_rejects_bad_input_naming_the_field(make_model, field, value, match):
+    model = make_model("dry")
+    with pytest.raises(ValueError, match=match):
+        model.compute(_kin(**{field: value}))
+
+
+def test_model_and_index_are_validated(params):
+    with pytest.raises(ValueError, match="model = 'wet'"):
+        BearingModel(params, "wet")
+    with pytest.raises(ValueError, match="params = "):
+        BearingModel({"bearing": {}}, "dry")
+    model = BearingModel(params, "dry")
+    with pytest.raises(ValueError, match="i = 2: expected a bearing index"):
+        model.roller_states(_kin(), 2)
+    with pytest.raises(ValueError, match="y = \\[\\]"):
+        model.compute(_kin(0))
