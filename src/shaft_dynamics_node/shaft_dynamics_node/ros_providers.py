@@ -8,7 +8,7 @@ raise :class:`PeerTimeout` naming the silent peer after ``timeout`` seconds.
 """
 from __future__ import annotations
 
-import time
+import time as _time
 
 from excitation_node.conversions import excitation_from_msg
 from excitation_node.interface import ExcitationSample
@@ -32,12 +32,12 @@ def spin_until(executor, done, timeout: float) -> bool:
     """Spin ``executor`` until ``done()`` or ``timeout`` s elapse; True if done."""
     if done():
         return True
-    deadline = time.monotonic() + timeout
+    deadline = _time.monotonic() + timeout
     while True:
-        executor.spin_once(timeout_sec=min(0.05, max(0.0, deadline - time.monotonic())))
+        executor.spin_once(timeout_sec=min(0.05, max(0.0, deadline - _time.monotonic())))
         if done():
             return True
-        if time.monotonic() >= deadline:
+        if _time.monotonic() >= deadline:
             return False
 
 
@@ -50,13 +50,17 @@ class RosExcitationProvider:
         self.executor = executor
         self.timeout = timeout
         self.buffer: dict[int, ExcitationSample] = {}
+        self.wait_time = 0.0  # s spent waiting for excitation messages
         self.subscription = node.create_subscription(ExcitationState, topic, self._on_msg, qos)
 
     def _on_msg(self, msg) -> None:
         self.buffer[int(msg.step)] = excitation_from_msg(msg)
 
     def sample(self, step: int, time: float) -> ExcitationSample:
-        if not spin_until(self.executor, lambda: step in self.buffer, self.timeout):
+        t0 = _time.perf_counter()
+        ok = spin_until(self.executor, lambda: step in self.buffer, self.timeout)
+        self.wait_time += _time.perf_counter() - t0
+        if not ok:
             raise PeerTimeout(
                 f"excitation node went silent: no ExcitationState for step {step} on "
                 f"{self.subscription.topic_name} within {self.timeout} s")
@@ -77,23 +81,29 @@ class RosBearingProvider:
         self.client = client
         self.publisher = kinematics_publisher
         self.timeout = timeout
-        self.last_rollers = None
+        self.publish_time = 0.0  # s in converting and publishing the kinematics
+        self.call_time = 0.0     # s from sending the request to having the decoded answer
 
     def compute(self, kinematics: BearingKinematicsSample,
                 want_rollers: bool = False) -> BearingForcesSample:
         from tribo_interfaces.srv import ComputeBearingForces
 
+        t0 = _time.perf_counter()
         request = ComputeBearingForces.Request()
         request.kinematics = kinematics_to_msg(kinematics)
         request.want_rollers = bool(want_rollers)
         self.publisher.publish(request.kinematics)
+        t1 = _time.perf_counter()
         future = self.client.call_async(request)
-        if not spin_until(self.executor, future.done, self.timeout):
+        ok = spin_until(self.executor, future.done, self.timeout)
+        self.publish_time += t1 - t0
+        if not ok:
             self.client.remove_pending_request(future)
             raise PeerTimeout(
                 f"bearing node went silent: {self.client.srv_name} did not answer step "
                 f"{kinematics.step} within {self.timeout} s")
         forces = forces_from_msg(future.result().forces)
+        self.call_time += _time.perf_counter() - t1
         if forces.status == STATUS_BAD_INPUT:
             raise PeerError(f"bearing service rejected step {kinematics.step}: {forces.message}")
         return forces

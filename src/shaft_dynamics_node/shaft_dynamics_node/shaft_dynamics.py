@@ -145,8 +145,13 @@ class ShaftDynamicsMaster(Node):
         self.flush()
         if self.result_file:
             driver.save(self.result_file)
-        print(f"done: {driver.n_steps} steps in {wall:.2f} s "
-              f"({driver.n_steps / wall:.0f} steps/s)", flush=True)
+        n = driver.n_steps
+        print(f"done: {n} steps in {wall:.2f} s ({n / wall:.0f} steps/s); per step: "
+              f"bearing call {1e6 * bearings.call_time / n:.0f} us, kinematics publish "
+              f"{1e6 * bearings.publish_time / n:.0f} us, excitation wait "
+              f"{1e6 * excitation.wait_time / n:.0f} us, rest "
+              f"{1e6 * (wall - bearings.call_time - bearings.publish_time - excitation.wait_time) / n:.0f} us",
+              flush=True)
         return 0
 
 
