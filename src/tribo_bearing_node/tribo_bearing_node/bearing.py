@@ -199,7 +199,12 @@ def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
     """Per-roller states of one bearing into ``rollers`` (shape (Z, 11), ROLLER_COLUMNS).
 
     Uses the same per-roller function as :func:`evaluate_bearing`, so the table
-    is consistent with the race force bit for bit.
+    is consistent with the race force bit for bit. Columns (SI): angle theta_j in
+    [0, 2 pi) (rad), Q (N), h_c (m; 0 dry), delta (m; negative = gap of a separated
+    roller), K_c = dQ/d(delta) (N/m), K_EHL = -dQ/dh_c of the Dowson-Toyoda law at
+    Q = 10 Q/h_DT(Q) (N/m, positive; 0 without film or load), lambda = h_c/roughness,
+    roller force P = max(Q + F_d, 0) (N), dQ/da (N/m), film iterations, converged.
+    The first seven are the fields of ``RollerStatesSample``.
     """
     nz = int(p[P_Z])
     ctx = film_context(p, speed)
@@ -261,17 +266,14 @@ def _as_state_arrays(kin: BearingKinematicsSample) -> list[np.ndarray]:
         elif arr.shape[0] != n:
             raise ValueError(f"kinematics.{name} has {arr.shape[0]} entries: expected {n} "
                              f"(the length of kinematics.y)")
-        bad = np.flatnonzero(~np.isfinite(arr))
-        if bad.size:
-            i = int(bad[0])
+        if not np.isfinite(arr).all():
+            i = int(np.flatnonzero(~np.isfinite(arr))[0])
             raise ValueError(f"kinematics.{name}[{i}] = {float(arr[i])!r}: expected a finite number")
-        if name == "shaft_speed":
-            neg = np.flatnonzero(arr < 0.0)
-            if neg.size:
-                i = int(neg[0])
-                raise ValueError(f"kinematics.shaft_speed[{i}] = {float(arr[i])!r}: expected a "
-                                 f"speed >= 0 rad/s")
-        arrays.append(np.ascontiguousarray(arr))
+        if name == "shaft_speed" and (arr < 0.0).any():
+            i = int(np.flatnonzero(arr < 0.0)[0])
+            raise ValueError(f"kinematics.shaft_speed[{i}] = {float(arr[i])!r}: expected a "
+                             f"speed >= 0 rad/s")
+        arrays.append(arr)
     return arrays
 
 
@@ -358,9 +360,9 @@ class BearingModel:
         qmax = np.empty(n)
         out = np.empty(OUT_LENGTH)          # per call: compute may run in several threads
         p, cr, sx = self.kernel_params, self.kernel_crown, self.kernel_slice_x
-        for i in range(n):
-            evaluate_bearing(float(y[i]), float(z[i]), float(yd[i]), float(zd[i]),
-                             float(w[i]), float(th[i]), p, cr, sx, out)
+        rows = zip(y.tolist(), z.tolist(), yd.tolist(), zd.tolist(), w.tolist(), th.tolist())
+        for i, (yi, zi, ydi, zdi, wi, thi) in enumerate(rows):
+            evaluate_bearing(yi, zi, ydi, zdi, wi, thi, p, cr, sx, out)
             force[i] = out[0:2]
             stiff[i] = out[2:6].reshape(2, 2)
             damp[i] = out[6:10].reshape(2, 2)

@@ -72,7 +72,8 @@ class RollerStatesSample:
     contact_stiffness : ndarray
         K_c,j = dQ/d(delta), N/m.
     film_stiffness : ndarray
-        K_EHL,j = dQ/dh_c, N/m.
+        K_EHL,j = -dQ/dh_c (reported positive: a thicker film at fixed
+        approach unloads the roller; 10 Q/h_c for Dowson-Toyoda), N/m.
     lambda_ratio : ndarray
         h_c,j / composite roughness, 1.
     """
