@@ -10,6 +10,9 @@ model : str
     ``dry`` or ``lubricated`` (default ``lubricated``).
 service_name : str
     Default ``compute_bearing_forces``.
+introspection : str
+    Service introspection: ``contents`` (default: every request and response on
+    ``<service>/_service_event``, what the recorder needs), ``metadata`` or ``off``.
 max_abs_displacement : float
     Largest inner-race displacement (|y|, |z|) accepted, m (default 1e-4: fifty
     times the largest elastic approach of the preset; anything beyond is a broken
@@ -74,8 +77,16 @@ class BearingService(Node):
         self.model = BearingModel(params, model=self.model_name)
         self._warm_up()
         self.service = self.create_service(ComputeBearingForces, service_name, self.on_request)
+        introspection = self._param("introspection", "contents")
+        # a command-line `introspection:=off` arrives as YAML false
+        introspection = "off" if introspection is False else str(introspection).lower()
+        states = {"off": ServiceIntrospectionState.OFF,
+                  "metadata": ServiceIntrospectionState.METADATA,
+                  "contents": ServiceIntrospectionState.CONTENTS}
+        if introspection not in states:
+            raise ValueError(f"introspection = {introspection!r}: expected one of {list(states)}")
         self.service.configure_introspection(self.get_clock(), SERVICE_EVENT_QOS,
-                                             ServiceIntrospectionState.CONTENTS)
+                                             states[introspection])
         self.requests = 0
         self.bad_requests = 0
         self.get_logger().info(f"serving {self.service.service_name} ({self.model_name} model)")
