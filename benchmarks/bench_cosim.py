@@ -18,7 +18,8 @@ Then the profile: per-step cost of the parts of the fused step (bearing
 evaluation, shaft solve, recording) from jitted micro-loops, and a cProfile of the
 provider path.
 
-Run: .venv/bin/python benchmarks/bench_cosim.py [--steps N] [--ross-steps N]
+Run: .venv/bin/python benchmarks/bench_cosim.py [--steps N] [--provider-steps N]
+     [--ross-steps N]   (ROSS's import prints REFPROP warnings from a dependency, ccp)
 """
 from __future__ import annotations
 
@@ -260,7 +261,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=40000, help="fused-path steps (default 40000)")
     ap.add_argument("--provider-steps", type=int, default=10000)
-    ap.add_argument("--ross-steps", type=int, default=4000)
+    ap.add_argument("--ross-steps", type=int, default=None,
+                    help="ROSS steps (default: the same as --steps)")
     args = ap.parse_args()
     raw = load_yaml()
     sim = raw["simulation"]
@@ -277,7 +279,7 @@ def main() -> int:
     try:
         import importlib.metadata as md
         ross_version = md.version("ross-rotordynamics")
-        r = bench_ross(raw, args.ross_steps)
+        r = bench_ross(raw, args.ross_steps or args.steps)
     except ImportError as exc:
         print(f"ROSS not available ({exc}); pip install -r benchmarks/requirements.txt")
         r = None

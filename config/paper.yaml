@@ -27,7 +27,7 @@ bearing:
     load_deflection: power_fit   # power_fit (source eq. 16) | lundberg (exact, eq. 15)
 
 solids:
-  elastic_modulus: 210.0e9       # E of roller and race, Pa
+  elastic_modulus: 210.0e+9       # E of roller and race, Pa
   poisson_ratio: 0.3
 
 lubricant:
@@ -55,7 +55,7 @@ shaft:
   main_diameter: 0.050           # m
   seat_diameter: 0.025           # bearing seats, m
   seat_length: 0.017             # bearing width taken as seat length, m
-  elastic_modulus: 210.0e9       # Pa
+  elastic_modulus: 210.0e+9       # Pa
   poisson_ratio: 0.3             # 1 (also sets the shear coefficient 6(1+nu)/(7+6nu))
   density: 7850.0                # kg/m3
   # Mesh: Timoshenko elements between a seat and the pinion, and between a seat end and

@@ -71,3 +71,28 @@ def test_ruff_clean():
     out = subprocess.run([ruff, "check", *paths], cwd=ROOT,
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout[-4000:]
+
+
+def test_preset_numbers_are_yaml_numbers():
+    """YAML 1.1 reads ``210.0e9`` (no exponent sign) as a *string*; the ROS parameter
+    path would then carry a string parameter. Every number in the preset must load
+    as a number."""
+    import yaml
+
+    def strings(node, path=""):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                yield from strings(v, f"{path}.{k}")
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                yield from strings(v, f"{path}[{i}]")
+        elif isinstance(node, str):
+            yield path, node
+
+    raw = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
+    for path, value in strings(raw):
+        try:
+            float(value)
+        except ValueError:
+            continue
+        raise AssertionError(f"config/paper.yaml{path} = {value!r} loads as a string")

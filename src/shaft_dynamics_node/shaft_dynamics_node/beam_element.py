@@ -8,7 +8,9 @@ DOFs in the order ``[y, z, psi_y, psi_z, phi]``:
   equals dy/dx in the Euler-Bernoulli limit (a rotation about +z), rad;
 * ``psi_z`` -- the same for the x-z plane, equal to dz/dx in the Euler-Bernoulli
   limit (minus the rotation about +y), rad;
-* ``phi`` -- torsion (twist) angle about x, rad.
+* ``phi`` -- torsion (twist) angle, rad, positive in the sense of the applied torque
+  ``torque_x`` (the rotation sense, see :mod:`excitation_node.excitation_model`);
+  torsion is uncoupled from bending in this linear model.
 
 With slopes rather than rotation vectors both bending planes use the identical
 4x4 matrices over ``[v1, psi1, v2, psi2]`` (v = y or z). The bending matrices are

@@ -98,12 +98,16 @@ class CampbellResult:
 
     def crossing_table(self) -> str:
         """Crossing speeds, one per line (rpm, Hz)."""
-        lines = [f"{self.model}: crossings of the order lines"]
-        if not self.crossings:
-            lines.append("  (none in the speed range)")
-        for c in sorted(self.crossings, key=lambda c: (c.order, c.speed)):
-            lines.append(f"  {c.order:>4g}x  mode {c.mode:>2} ({c.kind}, {c.whirl}): "
-                         f"{c.rpm:9.0f} rpm  at {c.frequency:8.1f} Hz")
+        lo, hi = self.speeds[0] / _RPM, self.speeds[-1] / _RPM
+        lines = [f"{self.model}: crossings of the order lines ({lo:.0f} to {hi:.0f} rpm)"]
+        for k in self.orders:
+            cs = sorted((c for c in self.crossings if c.order == k), key=lambda c: c.speed)
+            if not cs:
+                lines.append(f"  {k:>4g}x  none (lowest mode {self.frequencies[:, 0].min():.1f} Hz"
+                             f" needs {60 * self.frequencies[:, 0].min() / k:.0f} rpm)")
+            for c in cs:
+                lines.append(f"  {c.order:>4g}x  mode {c.mode:>2} ({c.kind}, {c.whirl}): "
+                             f"{c.rpm:9.0f} rpm  at {c.frequency:8.1f} Hz")
         return "\n".join(lines)
 
     def to_csv(self, path: str | Path) -> Path:
@@ -243,8 +247,12 @@ def plot_campbell(results: Sequence[CampbellResult], path: str | Path,
             ax.plot(rpm, r.frequencies[:, m], color=color, ls=":" if tors else ls, lw=1.2,
                     label=r.model if m == 0 else None)
         fmax = max(fmax, float(r.frequencies.max()))
-        for c in r.crossings:
+        shown: list[Crossing] = []
+        for c in sorted(r.crossings, key=lambda c: c.speed):
             ax.plot(c.rpm, c.frequency, "o", color=color, ms=5, mfc="none")
+            if any(abs(c.rpm - o.rpm) < 0.02 * smax / _RPM for o in shown):
+                continue                        # a near-degenerate pair: label once
+            shown.append(c)
             ax.annotate(f"{c.rpm:.0f}", (c.rpm, c.frequency), textcoords="offset points",
                         xytext=(4, -10 if r.model == "dry" else 4), fontsize=7, color=color)
     orders = sorted({o for r in results for o in r.orders})

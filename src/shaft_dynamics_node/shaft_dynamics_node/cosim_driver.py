@@ -112,6 +112,11 @@ class CoSimDriver:
         if self.integ_params.tracked_bearing >= nb:
             raise ValueError(f"integrator.tracked_bearing = {self.integ_params.tracked_bearing}"
                              f": expected 0..{nb - 1}")
+        z = raw.get("bearing", {}).get("roller_count") if isinstance(raw.get("bearing"), dict) \
+            else None
+        if z is not None and self.integ_params.tracked_roller >= int(z):
+            raise ValueError(f"integrator.tracked_roller = {self.integ_params.tracked_roller}: "
+                             f"expected 0..{int(z) - 1} (bearing.roller_count = {z})")
         self.history: HistoryBuffers | None = None
         self.static_solution: StaticSolution | None = None
         self.not_converged_steps = 0
@@ -310,6 +315,9 @@ class CoSimDriver:
 
         t0 = _time.perf_counter()
         bm = bearing_model or self.local_bearing_model()
+        if self.integ_params.tracked_roller >= bm.roller_count:
+            raise ValueError(f"integrator.tracked_roller = {self.integ_params.tracked_roller}: "
+                             f"expected 0..{bm.roller_count - 1} (rollers per bearing)")
         if excitation is None:
             from excitation_node.excitation_model import Excitation
 

@@ -26,13 +26,16 @@ import numpy as np
 from numba import njit
 
 import tribo_bearing_node
-from tribo_bearing_node.bearing import evaluate_bearing, evaluate_rollers
+from tribo_bearing_node.bearing import OUT_LENGTH, ROLLER_COLUMNS, evaluate_bearing, evaluate_rollers
+from tribo_bearing_node.kernel_layout import P_Z
 
 from . import history as _history
 from . import integrator as _integrator
 from ._numba_deps import invalidate_if_changed
 from .history import kernel_record
 from .integrator import _W_EQ, _W_EV, S_ITER, kernel_finish, kernel_start_step
+
+N_ROLLER_COLUMNS = len(ROLLER_COLUMNS)
 
 # indices of the ``ints`` control vector
 I_OUT_DEC, I_ROLLER_DEC, I_TRACKED_BEARING, I_TRACKED_ROLLER, I_ROW, I_ROLLER_ROW = range(6)
@@ -58,14 +61,14 @@ def run_fused(step_first, n_steps, speed, angle_offset, GT, const, Wp, Ws, Pss, 
     nb = seat.shape[0]
     m = 2 * nb
     h = coef[0]
-    out = np.empty(14)
+    out = np.empty(OUT_LENGTH)
     F = np.empty(m)
     Kb = np.empty((nb, 2, 2))
     Cb = np.empty((nb, 2, 2))
     film = np.empty((nb, 4))
     fexc = np.empty(3)
-    nz = int(kp[2])
-    table = np.empty((nz, 11))
+    nz = int(kp[P_Z])
+    table = np.empty((nz, N_ROLLER_COLUMNS))
     out_dec = ints[I_OUT_DEC]
     roller_dec = ints[I_ROLLER_DEC]
     tb = ints[I_TRACKED_BEARING]

@@ -25,8 +25,10 @@ the bearing model at an evaluation point (q^e, v^e):
             = F(q^e) + B' a^e - B' a_{n+1},  B' = beta h^2 K_b + gamma h C_b.
 
 * linearly implicit mode: one evaluation per step at the Newmark predictor
-  (q^e, v^e) = (q*, v*) (a^e = 0). The linearisation error is O(h^4) per step, the
-  scheme stays second-order. This is what the ROS transport does, one exchange per
+  (q^e, v^e) = (q*, v*) (a^e = 0). With q_{n+1} - q* = O(h^2), v_{n+1} - v* = O(h)
+  and a force linear in the velocity per roller, the linearisation leaves an O(h^3)
+  force error, i.e. O(h^5) in the displacement per step: the scheme stays second
+  order (verified against solve_ivp in the tests). This is what the ROS transport does, one exchange per
   step: predict -> kinematics to the provider -> forces back -> solve -> update.
 * Newton mode: re-evaluate at the new iterate and repeat until the force residual
   max |F(q^{k+1}) - F_lin^k(q^{k+1})| <= tol * max(max |F|, 1 N); the first iterate
@@ -39,8 +41,9 @@ beta h^2 K) is inverted once (n ~ 100: dense). Per step the bearings add the ran
 
     a = a0 - W (I + B Pss)^-1 B a0_s,   W = S0^-1 P,  Pss = P^T S0^-1 P,
 
-and a0 = S0^-1 rhs is one product of a precomputed n x 3n operator with the state
-[q_n; v_n; a_n] plus precomputed columns for the constant, pinion and seat forces.
+and a0 = S0^-1 rhs is two products of precomputed n x n operators with the
+alpha-weighted predictors (three for generalised-alpha, alpha_m != 0) plus
+precomputed columns for the constant, pinion and seat forces.
 All per-step arithmetic is in the numba kernels below; the per-step Python API
 (:class:`ShaftIntegrator`) and the fused in-process loop call the same kernels in the
 same order, so both give bit-identical histories from identical inputs.
@@ -169,8 +172,9 @@ class StepOperators:
     Attributes
     ----------
     GT : ndarray (3n, n)
-        Row j = column j of S0^-1 [-K | -((1-af) h K + C) | -(am M + (1-af) h (1-g) C
-        + (1-af) h^2 (1/2-b) K)], applied to [q_n; v_n; a_n].
+        Row j = column j of [-S0^-1 K | -S0^-1 C | -am S0^-1 M], applied to
+        [w_q; w_v; a_n] with the alpha-weighted predictors w_q = (1-af) q* + af q_n,
+        w_v = (1-af) v* + af v_n (the last block is skipped when am = 0: Newmark, HHT).
     const : ndarray (n,)
         S0^-1 f_const.
     Wp : ndarray (3, n)
@@ -207,9 +211,8 @@ class StepOperators:
         lu = sla.lu_factor(S0)
         Sinv = sla.lu_solve(lu, np.eye(n))
         Aq = -Sinv @ K
-        Av = -Sinv @ ((1.0 - af) * h * K + C)
-        Aa = -Sinv @ (am * M + (1.0 - af) * h * (1.0 - gamma) * C
-                      + (1.0 - af) * h * h * (0.5 - beta) * K)
+        Av = -Sinv @ C
+        Aa = -am * (Sinv @ M)
         GT = np.ascontiguousarray(np.vstack([Aq.T, Av.T, Aa.T]))
         const = Sinv @ np.asarray(system.constant_load, dtype=float)
         Wp = np.zeros((3, n))
@@ -244,38 +247,59 @@ def kernel_begin(q, v, a, seat, coef, qs, vs):
 
 
 @njit(cache=True)
+def _add_columns(A, x, m, out):
+    """out += sum_{j < m} A[j] x[j], accumulated in the order j = 0, 1, ... (the
+    rounding of a plain loop), eight rows of A per pass over ``out`` (fewer loads
+    and stores of ``out``; the inner loop vectorises over i)."""
+    n = out.size
+    j = 0
+    while j + 8 <= m:
+        s0, s1, s2, s3 = x[j], x[j + 1], x[j + 2], x[j + 3]
+        s4, s5, s6, s7 = x[j + 4], x[j + 5], x[j + 6], x[j + 7]
+        r0, r1, r2, r3 = A[j], A[j + 1], A[j + 2], A[j + 3]
+        r4, r5, r6, r7 = A[j + 4], A[j + 5], A[j + 6], A[j + 7]
+        for i in range(n):
+            out[i] = (((((((out[i] + r0[i] * s0) + r1[i] * s1) + r2[i] * s2) + r3[i] * s3)
+                        + r4[i] * s4) + r5[i] * s5) + r6[i] * s6) + r7[i] * s7
+        j += 8
+    while j < m:
+        s = x[j]
+        r = A[j]
+        for i in range(n):
+            out[i] += r[i] * s
+        j += 1
+
+
+@njit(cache=True)
 def _base_acceleration(GT, const, Wp, Ws, q, v, a, fexc, fprev, Fb, coef, out):
-    """a_base = S0^-1 (rhs without the bearing force of the step)."""
+    """a_base = S0^-1 (rhs without the bearing force of the step).
+
+    rhs = f_const + (1-af) f_{n+1} + af (f_n + F_b,n) - K w_q - C w_v - am M a_n with
+    w_q = (1-af) q* + af q_n and w_v = (1-af) v* + af v_n (generalised-alpha balance
+    at t_{n+1-alpha}): one product of the precomputed operator GT (2n x n rows; 3n
+    when am != 0) with [w_q; w_v; a_n], as column updates in a fixed order.
+    """
     n = q.size
+    h = coef[C_H]
     af = coef[C_AF]
+    c2 = h * h * (0.5 - coef[C_BETA])
+    c3 = h * (1.0 - coef[C_GAMMA])
+    x = np.empty(3 * n)
+    for i in range(n):
+        x[i] = (1.0 - af) * (q[i] + h * v[i] + c2 * a[i]) + af * q[i]
+        x[n + i] = (1.0 - af) * (v[i] + c3 * a[i]) + af * v[i]
+        x[2 * n + i] = a[i]
     for i in range(n):
         out[i] = const[i]
-    for j in range(n):
-        s = q[j]
-        row = GT[j]
-        for i in range(n):
-            out[i] += row[i] * s
-    for j in range(n):
-        s = v[j]
-        row = GT[n + j]
-        for i in range(n):
-            out[i] += row[i] * s
-    for j in range(n):
-        s = a[j]
-        row = GT[2 * n + j]
-        for i in range(n):
-            out[i] += row[i] * s
+    _add_columns(GT, x, 3 * n if coef[C_AM] != 0.0 else 2 * n, out)
+    f = np.empty(3 + Fb.size)
     for k in range(3):
-        s = (1.0 - af) * fexc[k] + af * fprev[k]
-        row = Wp[k]
-        for i in range(n):
-            out[i] += row[i] * s
+        f[k] = (1.0 - af) * fexc[k] + af * fprev[k]
+    _add_columns(Wp, f, 3, out)
     if af != 0.0:
         for k in range(Fb.size):
-            s = af * Fb[k]
-            row = Ws[k]
-            for i in range(n):
-                out[i] += row[i] * s
+            f[3 + k] = af * Fb[k]
+        _add_columns(Ws, f[3:], Fb.size, out)
 
 
 @njit(cache=True)
@@ -338,11 +362,7 @@ def _solve_with_bearing(a_base, Ws, Pss, seat, F, Kb, Cb, a_e_s, coef, out):
         g[r] = (1.0 - af) * s
     for i in range(n):
         out[i] = a_base[i]
-    for k in range(m):
-        s = g[k]
-        row = Ws[k]
-        for i in range(n):
-            out[i] += row[i] * s
+    _add_columns(Ws, g, m, out)
     # Woodbury: (I + B Pss) y = B a0_s with B = (1 - af) B'
     A = np.zeros((m, m))
     rhs = np.zeros(m)
@@ -360,10 +380,8 @@ def _solve_with_bearing(a_base, Ws, Pss, seat, F, Kb, Cb, a_e_s, coef, out):
     y = np.zeros(m)
     _solve_small(A, rhs, y)
     for k in range(m):
-        s = y[k]
-        row = Ws[k]
-        for i in range(n):
-            out[i] -= row[i] * s
+        y[k] = -y[k]
+    _add_columns(Ws, y, m, out)
 
 
 @njit(cache=True)
@@ -710,7 +728,8 @@ class ShaftIntegrator:
             raise ValueError(f"bearing forces of step {step}: force/stiffness/damping shapes "
                              f"{F.shape}/{K.shape}/{C.shape}, expected ({nb}, 2)/({nb}, 2, 2)"
                              f"/({nb}, 2, 2)")
-        if not (np.all(np.isfinite(F)) and np.all(np.isfinite(K)) and np.all(np.isfinite(C))):
+        # one reduction per array: a NaN or inf anywhere makes the sum non-finite
+        if not math.isfinite(float(F.sum()) + float(K.sum()) + float(C.sum())):
             raise ValueError(f"bearing forces of step {step}: non-finite force or tangent "
                              f"(force = {F.tolist()})")
         return F.reshape(-1), K, C

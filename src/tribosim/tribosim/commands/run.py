@@ -93,12 +93,18 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_ros(cfg, args: argparse.Namespace) -> int:
+    import inspect
+    import sys
+
     try:
         from tribosim.ros_run import run_ros
     except ImportError as exc:
         print(f"tribosim run: error: --transport ros is not available ({exc}); "
-              f"use --transport embedded")
+              f"use --transport embedded", file=sys.stderr)
         return 2
+    first = next(iter(inspect.signature(run_ros).parameters), "")
+    if first == "args":                      # a launcher that parses the namespace itself
+        return int(run_ros(args) or 0)
     result = run_ros(cfg, run_name=args.name, record=not args.no_record,
                      timeout=args.timeout)
     if result.returncode != 0:
