@@ -53,8 +53,15 @@ $(STAMPS)/packages: $(STAMPS)/deps $(PKG_META)
 	$(PIP) install -q --no-deps --no-build-isolation $(foreach p,$(PKGS),-e src/$(p))
 	@touch $@
 
+# The ROS 2 co-simulation at the preset point (12,500 rpm, lubricated, 0.2 s: about
+# six decay times of the slowest damped mode from the static start), recorded to
+# bags/<run>/; figures and CSV in out/<run>/.
 run: setup
 	$(VENV)/bin/tribosim run --transport ros --config config/paper.yaml
+
+# The study's speed sweep (dry vs lubricated envelopes, figures, report.md) in out/sweep/.
+sweep: setup
+	$(VENV)/bin/tribosim sweep --config config/paper.yaml --workers 2 --out out/sweep
 
 test: setup
 	$(PY) -m pytest

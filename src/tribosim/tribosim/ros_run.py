@@ -64,11 +64,12 @@ def write_run_files(config: Config, run_dir: Path) -> tuple[Path, Path]:
 
 def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             timeout: float = 2.0, quiet: bool = False,
-            startup_timeout: float = 60.0) -> RosRunResult:
+            startup_timeout: float = 60.0, out_dir: Path = OUT_DIR,
+            bags_dir: Path = BAGS_DIR) -> RosRunResult:
     """Run the ROS co-simulation of ``config`` and wait for it (see module doc)."""
     name = run_name or default_run_name(config)
-    run_dir = OUT_DIR / name
-    bag_dir = BAGS_DIR / name if record else None
+    run_dir = Path(out_dir) / name
+    bag_dir = Path(bags_dir) / name if record else None
     if bag_dir is not None and bag_dir.exists():
         raise ValueError(f"bag {str(bag_dir)!r} already exists: choose another --bag NAME")
     config_file, params_file = write_run_files(config, run_dir)
@@ -95,7 +96,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     master = None
     try:
         if record:
-            BAGS_DIR.mkdir(exist_ok=True)
+            bag_dir.parent.mkdir(parents=True, exist_ok=True)
             start("recorder", [executable("recorder"), "--bag", str(bag_dir),
                                "--config", str(config_file), *ros_args])
         start("bearing_service", [executable("bearing_service"), *ros_args,

@@ -41,6 +41,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steady-fraction", type=float, default=0.5, metavar="F",
                         help="summary over the last F of the run (default 0.5)")
     parser.add_argument("--progress", action="store_true", help="show a progress bar")
+    parser.add_argument("--bag", default=None, metavar="NAME",
+                        help="ros: record into bags/NAME/ (default: the run name)")
     parser.add_argument("--no-record", action="store_true",
                         help="ros: do not record a bag")
     parser.add_argument("--timeout", type=float, default=2.0, metavar="S",
@@ -81,11 +83,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"embedded co-simulation: {sim.model} model, {sim.speed / RPM:.0f} rpm, "
           f"{sim.duration} s in steps of {sim.time_step} s, {cs.driver.system.n_dof} shaft DOFs")
     res = cs.run(sim.duration, progress=args.progress, path=args.path)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    res.to_csv(run_dir / "timeseries.csv")
-    res.to_npz(run_dir / "result.npz")
-    res.plot(run_dir / "result.png")
-    res.write_summary_json(run_dir / "summary.json", args.steady_fraction)
+    _write_results(res, run_dir, args.steady_fraction)
     print(res.summary_text(args.steady_fraction))
     print(f"({res.metadata['path']} path) results written to {run_dir}/: timeseries.csv, "
           f"timeseries_rollers.csv, result.npz, result.png, summary.json")
@@ -105,8 +103,8 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
     first = next(iter(inspect.signature(run_ros).parameters), "")
     if first == "args":                      # a launcher that parses the namespace itself
         return int(run_ros(args) or 0)
-    result = run_ros(cfg, run_name=args.name, record=not args.no_record,
-                     timeout=args.timeout)
+    result = run_ros(cfg, run_name=args.name or args.bag, record=not args.no_record,
+                     timeout=args.timeout, out_dir=Path(args.out))
     if result.returncode != 0:
         print(f"tribosim run: ROS co-simulation failed (exit {result.returncode}): "
               f"{result.message}")
@@ -116,5 +114,20 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
     if result.result_file.is_file():
         from tribosim.cosim_result import CoSimResult
 
-        print(CoSimResult.from_npz(result.result_file).summary_text(args.steady_fraction))
+        res = CoSimResult.from_npz(result.result_file)
+        _write_results(res, result.run_dir, args.steady_fraction)
+        print(res.summary_text(args.steady_fraction))
+        print(f"results written to {result.run_dir}/: timeseries.csv, timeseries_rollers.csv, "
+              f"result.npz, result.png, summary.json, params.yaml, config.yaml, node logs")
+        if result.bag_dir:
+            print(f"bag: {result.bag_dir}/ (inspect with: tribosim bag info {result.bag_dir})")
     return 0
+
+
+def _write_results(res, run_dir: Path, steady_fraction: float) -> None:
+    """The files of a run, whatever its transport."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    res.to_csv(run_dir / "timeseries.csv")
+    res.to_npz(run_dir / "result.npz")
+    res.plot(run_dir / "result.png")
+    res.write_summary_json(run_dir / "summary.json", steady_fraction)
