@@ -245,6 +245,32 @@ def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
 _KIN_FIELDS = ("y", "z", "ydot", "zdot", "shaft_speed", "shaft_angle")
 
 
+@njit(cache=True, error_model="numpy")
+def evaluate_bearings(state, p, crown, slice_x, out):
+    """``evaluate_bearing`` for every column of ``state`` (6 x n: y, z, ydot, zdot,
+    speed, angle), into ``out`` (n x OUT_LENGTH). Same kernel, same arithmetic:
+    bit-identical to n scalar calls."""
+    for i in range(state.shape[1]):
+        evaluate_bearing(state[0, i], state[1, i], state[2, i], state[3, i], state[4, i],
+                         state[5, i], p, crown, slice_x, out[i])
+
+
+def _state_matrix(kin: BearingKinematicsSample) -> np.ndarray:
+    """The kinematics as one validated 6 x n float64 matrix.
+
+    The common (valid) case costs one array construction and two vector checks; any
+    failure falls back to :func:`_as_state_arrays`, which names the field and value.
+    """
+    try:
+        state = np.array([getattr(kin, name) for name in _KIN_FIELDS], dtype=np.float64)
+    except (TypeError, ValueError):
+        state = None
+    if (state is None or state.ndim != 2 or state.shape[1] == 0
+            or not np.isfinite(state).all() or (state[4] < 0.0).any()):
+        return np.array(_as_state_arrays(kin))   # raises with the field's name
+    return state
+
+
 def _as_state_arrays(kin: BearingKinematicsSample) -> list[np.ndarray]:
     """Validated float64 arrays of the kinematics (ValueError names field and value)."""
     arrays = []
@@ -349,27 +375,17 @@ class BearingModel:
         ValueError
             NaN/inf, negative speed or inconsistent array shapes (names the field).
         """
-        y, z, yd, zd, w, th = _as_state_arrays(kinematics)
-        n = y.shape[0]
-        force = np.empty((n, 2))
-        stiff = np.empty((n, 2, 2))
-        damp = np.empty((n, 2, 2))
-        iters = np.empty(n, dtype=np.int64)
-        conv = np.empty(n, dtype=bool)
-        hmin = np.empty(n)
-        qmax = np.empty(n)
-        out = np.empty(OUT_LENGTH)          # per call: compute may run in several threads
-        p, cr, sx = self.kernel_params, self.kernel_crown, self.kernel_slice_x
-        rows = zip(y.tolist(), z.tolist(), yd.tolist(), zd.tolist(), w.tolist(), th.tolist())
-        for i, (yi, zi, ydi, zdi, wi, thi) in enumerate(rows):
-            evaluate_bearing(yi, zi, ydi, zdi, wi, thi, p, cr, sx, out)
-            force[i] = out[0:2]
-            stiff[i] = out[2:6].reshape(2, 2)
-            damp[i] = out[6:10].reshape(2, 2)
-            iters[i] = int(out[10])
-            conv[i] = out[11] == 1.0
-            hmin[i] = out[12]
-            qmax[i] = out[13]
+        state = _state_matrix(kinematics)
+        n = state.shape[1]
+        out = np.empty((n, OUT_LENGTH))     # per call: compute may run in several threads
+        evaluate_bearings(state, self.kernel_params, self.kernel_crown, self.kernel_slice_x, out)
+        force = out[:, 0:2].copy()
+        stiff = out[:, 2:6].reshape(n, 2, 2).copy()
+        damp = out[:, 6:10].reshape(n, 2, 2).copy()
+        iters = out[:, 10].astype(np.int64)
+        conv = out[:, 11] == 1.0
+        hmin = out[:, 12].copy()
+        qmax = out[:, 13].copy()
         if conv.all():
             status, message = STATUS_OK, ""
         else:
@@ -380,6 +396,7 @@ class BearingModel:
                        f" (tolerance {self.params.film_solver.tolerance})")
         rollers = None
         if want_rollers:
+            y, z, yd, zd, w, th = state
             rollers = [self._roller_states(i, y, z, yd, zd, w, th) for i in range(n)]
         return BearingForcesSample(step=kinematics.step, status=status, message=message,
                                    force=force, stiffness=stiff, damping=damp,
