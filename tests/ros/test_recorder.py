@@ -184,12 +184,12 @@ def test_stop_message_closes_the_bag(tmp_path, start_process, ros_node, spin):
     from std_msgs.msg import String
 
     from tribosim.bag import Bag
-    from tribosim.recorder_node import latched_qos
+    from tribosim.recorder_node import latched_qos, recorder_command, wait_until_recorder_ready
 
-    rec = start_process([str(BIN / "recorder"), "--bag", str(tmp_path / "stopme"),
-                         "--topic", "/st/a:std_msgs/msg/String"])
+    rec = start_process(recorder_command(tmp_path / "stopme", topics=[("/st/a", "std_msgs/msg/String")]))
     pub = ros_node.create_publisher(String, "/st/a", 10)
-    rec.wait_for("READY", timeout=30)
+    assert wait_until_recorder_ready(ros_node, ros_node.executor_for_test, timeout=30)
+    rec.wait_for("READY", timeout=5)
     stop = ros_node.create_publisher(String, "/recorder/stop", latched_qos())
     assert spin(ros_node, lambda: stop.get_subscription_count() >= 1 and pub.get_subscription_count() >= 1, 30)
     stop.publish(String(data="another_run"))          # names another bag: ignored

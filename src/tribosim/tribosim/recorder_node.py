@@ -256,8 +256,8 @@ class Recorder:
         self.status_pub.publish(String(data=text))
 
     # -- graph polling ---------------------------------------------------------------------
-    def poll_graph(self) -> None:
-        """Collect offered QoS, adapt subscription QoS, detect readiness."""
+    def poll_graph(self, readiness: bool = True) -> None:
+        """Collect offered QoS, adapt subscription QoS, detect readiness (if asked)."""
         from tribosim.bag.qos import adapted_request, qos_to_dict
 
         for topic in self.topics:
@@ -275,7 +275,7 @@ class Recorder:
                     self._subscribe(topic, want)
             if topic in self.writer.topics:
                 self.writer.set_offered_qos(topic, list(self.offered[topic].values()))
-        if not self.ready and all(self.subs[t].get_publisher_count() >= 1
+        if readiness and not self.ready and all(self.subs[t].get_publisher_count() >= 1
                                   for t, spec in self.topics.items() if spec.required):
             self.ready = True
             for topic in self.topics:     # channels now carry the publishers' QoS
@@ -289,18 +289,19 @@ class Recorder:
         """Record until a stop is requested, then drain. Spins from this thread."""
         from rclpy.experimental import EventsExecutor
 
-        from rclpy.task import Future
-
         executor = EventsExecutor(context=self.node.context)
         executor.add_node(self.node)
-        never = Future()
+        next_poll = 0.0
         try:
             while self.stop_reason is None and self.node.context.ok():
-                # Stays in the executor's C++ loop for POLL_PERIOD, dispatching every
-                # message that arrives, then returns here for the housekeeping.
-                executor.spin_until_future_complete(never, timeout_sec=self.POLL_PERIOD)
-                self.poll_graph()
-                self.writer.flush_if_due()
+                # spin_once from the owning thread (the pattern that works with the
+                # EventsExecutor here, ROS_WHEELS.md); housekeeping every POLL_PERIOD
+                executor.spin_once(timeout_sec=0.02)
+                now = time.monotonic()
+                if now >= next_poll:
+                    self.poll_graph()
+                    self.writer.flush_if_due()
+                    next_poll = now + self.POLL_PERIOD
             self._publish_status("stopping")
             t_stop = time.monotonic()
             self.last_message = max(self.last_message, t_stop)
@@ -319,7 +320,7 @@ class Recorder:
         """Close the bag (summary, footer, metadata.yaml) and the node."""
         if self.node.context.ok():
             try:
-                self.poll_graph()
+                self.poll_graph(readiness=False)
             except Exception:  # noqa: BLE001 - a graph query during shutdown may fail; QoS stays as last seen
                 pass
         for topic in self.topics:     # topics that never got a message still get a channel

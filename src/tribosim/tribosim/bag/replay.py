@@ -4,9 +4,10 @@ Every selected topic is published with the type and QoS recorded for it (the fir
 offered profile; keep-last depth at least 1000), the recorded CDR bytes as they are
 (no re-serialisation), in file order -- receive order, which preserves each topic's
 order -- paced by the recorded receive times divided by ``rate`` (``rate <= 0``: as
-fast as possible). ``/clock`` is replayed from the recording, so nodes with
-``use_sim_time`` follow the recorded simulated time; a bag without ``/clock`` gets one
-synthesised from the messages' simulated times (each time it advances).
+fast as possible). The recorded clock (every ``rosgraph_msgs/msg/Clock`` topic) is
+always replayed with the selected topics, unless ``clock=False``, so nodes with
+``use_sim_time`` follow the recorded simulated time; a bag without a clock gets a
+``/clock`` synthesised from the messages' simulated times (each time it advances).
 
 Subscribers that must see the first message should exist before the replay starts:
 ``wait_subscribers=N`` waits (bounded) until each publisher has N matched subscribers.
@@ -71,9 +72,12 @@ def replay(bag_path, rate: float = 1.0, topics: Iterable[str] | None = None,
     for t in selected:
         if t not in recorded:
             raise ValueError(f"--topics {t!r}: not in the bag; topics are {sorted(recorded)}")
-    synth_clock = clock and "/clock" not in recorded
-    if not clock and "/clock" in selected and not topics:
-        selected.remove("/clock")
+    clock_topics = [t for t, c in recorded.items() if c.type_name == "rosgraph_msgs/msg/Clock"]
+    if clock:
+        selected += [t for t in clock_topics if t not in selected]
+    else:
+        selected = [t for t in selected if t not in clock_topics]
+    synth_clock = clock and not clock_topics
 
     context = Context()
     rclpy.init(context=context)
@@ -91,6 +95,8 @@ def replay(bag_path, rate: float = 1.0, topics: Iterable[str] | None = None,
         if wait_subscribers > 0:
             deadline = time.monotonic() + wait_timeout
             for t, pub in pubs.items():
+                if synth_clock and t == "/clock":
+                    continue
                 while pub.get_subscription_count() < wait_subscribers:
                     if time.monotonic() > deadline:
                         raise ValueError(f"replay: {t} has {pub.get_subscription_count()} subscribers, "
