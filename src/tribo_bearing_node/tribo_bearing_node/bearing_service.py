@@ -17,6 +17,13 @@ max_abs_displacement : float
     Largest inner-race displacement (|y|, |z|) accepted, m (default 1e-4: fifty
     times the largest elastic approach of the preset; anything beyond is a broken
     peer, not a bearing state).
+rig.enabled : bool
+    Rig mode (default false): measure every request's service latency against
+    ``rig.period`` (s) and publish the statistics (median, p99, max, deadline
+    misses) on ``/diagnostics`` every ``rig.diagnostics_period`` s (steady clock)
+    and in the log at shutdown. Other ``rig.*`` parameters: see
+    :class:`tribo_bearing_node.rig.RigParameters`; the contract a rig follows is in
+    the package README.
 bearing.*, solids.*, lubricant.*, film_solver.*
     The sections of the shared configuration (``tribosim run`` generates them;
     see :mod:`tribo_bearing_node.ros_params`).
@@ -26,6 +33,8 @@ field and value; the node keeps serving. Service introspection (contents) puts
 every request and response on ``<service>/_service_event`` for the recorder.
 """
 from __future__ import annotations
+
+import time
 
 import numpy as np
 from rclpy.node import Node
@@ -89,6 +98,7 @@ class BearingService(Node):
                                              states[introspection])
         self.requests = 0
         self.bad_requests = 0
+        self.rig = self._make_rig_monitor()
         self.get_logger().info(f"serving {self.service.service_name} ({self.model_name} model)")
 
     def _param(self, name: str, default):
@@ -96,8 +106,43 @@ class BearingService(Node):
             self.declare_parameter(name, default)
         return self.get_parameter(name).value
 
+    def _make_rig_monitor(self):
+        """A RigMonitor and its diagnostics timer when ``rig.enabled``, else None."""
+        from .rig import RigMonitor, RigParameters
+
+        rig = sections_from_node(self, ("rig",)).get("rig", {})
+        if not rig.pop("enabled", False):
+            return None
+        monitor = RigMonitor(RigParameters.from_mapping(rig))
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.clock import Clock, ClockType
+
+        from .rig import DIAGNOSTICS_TOPIC
+
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
+        self.create_timer(monitor.params.diagnostics_period, self.publish_diagnostics,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(f"rig mode: period {monitor.params.period} s")
+        return monitor
+
+    def publish_diagnostics(self) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        from .rig import STATUS_NAME
+
+        report = self.rig.report()
+        status = DiagnosticStatus(level=bytes([report.level]), name=STATUS_NAME,
+                                  message=report.message, hardware_id=self.get_fully_qualified_name(),
+                                  values=[KeyValue(key=k, value=v) for k, v in report.key_values()])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics_pub.publish(msg)
+
     def on_exit(self) -> None:
         self.get_logger().info(f"served {self.requests} requests ({self.bad_requests} rejected)")
+        if self.rig is not None:
+            self.get_logger().info(self.rig.report().summary_line())
+            print(f"rig timing: {self.rig.report().summary_line()}", flush=True)
 
     def _warm_up(self) -> None:
         """Compile (or load from cache) the numba kernel before the first request."""
@@ -106,6 +151,7 @@ class BearingService(Node):
 
     def on_request(self, request, response):
         """Evaluate the model; answer bad input with an error status, never raise."""
+        t_received = time.monotonic()
         self.requests += 1
         kin_msg = request.kinematics
         try:
@@ -123,6 +169,8 @@ class BearingService(Node):
             f.message = str(exc) if isinstance(exc, ValueError) else f"{type(exc).__name__}: {exc}"
             response.forces = f
             self.get_logger().warning(f"step {kin_msg.step}: bad request: {f.message}")
+        if self.rig is not None:
+            self.rig.record(t_received, time.monotonic())
         return response
 
 
