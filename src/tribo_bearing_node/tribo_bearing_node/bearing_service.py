@@ -158,8 +158,8 @@ class BearingService(Node):
             kin = kinematics_from_msg(kin_msg)
             check_displacement_bounds(kin, self.max_abs_displacement)
             out = self.model.compute(kin, want_rollers=bool(request.want_rollers))
-            response.forces = forces_to_msg(out, kin.time)
             response.forces.header = kin_msg.header
+            forces_to_msg(out, msg=response.forces)
         except Exception as exc:  # noqa: BLE001 - any failure becomes an error status
             self.bad_requests += 1
             f = BearingForces()

@@ -74,11 +74,15 @@ def roller_states_from_msg(msg: RollerStates) -> RollerStatesSample:
                                  for name in _ROLLER_FIELDS})
 
 
-def forces_to_msg(f: BearingForcesSample, time: float = 0.0) -> BearingForces:
-    """BearingForcesSample -> BearingForces message (matrices row-major, 4 per bearing)."""
-    msg = BearingForces()
-    msg.header.stamp = stamp_from_time(time)
-    msg.header.frame_id = "shaft"
+def forces_to_msg(f: BearingForcesSample, time: float = 0.0,
+                  msg: BearingForces | None = None) -> BearingForces:
+    """BearingForcesSample -> BearingForces message (matrices row-major, 4 per bearing).
+
+    Fills ``msg`` in place when given (the service fills its response object)."""
+    if msg is None:
+        msg = BearingForces()
+        msg.header.stamp = stamp_from_time(time)
+        msg.header.frame_id = "shaft"
     msg.step = int(f.step)
     msg.status = int(f.status)
     msg.message = f.message
@@ -87,8 +91,8 @@ def forces_to_msg(f: BearingForcesSample, time: float = 0.0) -> BearingForces:
     msg.force_z = to_float_array(force[:, 1])
     msg.stiffness = to_float_array(np.asarray(f.stiffness, dtype=np.float64).reshape(-1))
     msg.damping = to_float_array(np.asarray(f.damping, dtype=np.float64).reshape(-1))
-    msg.film_iterations = array.array("I", (int(i) for i in np.asarray(f.film_iterations)))
-    msg.film_converged = [bool(c) for c in np.asarray(f.film_converged)]
+    msg.film_iterations = array.array("I", np.asarray(f.film_iterations, dtype=np.uint32).tobytes())
+    msg.film_converged = np.asarray(f.film_converged, dtype=bool).tolist()
     msg.min_film_thickness = to_float_array(f.min_film_thickness)
     msg.max_contact_force = to_float_array(f.max_contact_force)
     msg.rollers = [roller_states_to_msg(r) for r in (f.rollers or [])]
