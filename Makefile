@@ -66,8 +66,14 @@ sweep: setup
 test: setup
 	$(PY) -m pytest
 
-bench: setup
-	for b in benchmarks/bench_*.py; do $(PY) $$b || exit 1; done
+# Benchmark-only dependencies (ROSS as the co-simulation baseline), kept out of the
+# test environment's requirements.
+$(STAMPS)/bench-deps: benchmarks/requirements.txt $(STAMPS)/deps
+	$(PIP) install -q -r benchmarks/requirements.txt
+	@touch $@
+
+bench: setup $(STAMPS)/bench-deps
+	for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
 
 lint: setup
 	$(VENV)/bin/ruff check src tests benchmarks scripts
