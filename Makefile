@@ -61,7 +61,7 @@ run: setup
 
 # The study's speed sweep (dry vs lubricated envelopes, figures, report.md) in out/sweep/.
 sweep: setup
-	$(VENV)/bin/tribosim sweep --config config/paper.yaml --workers 2 --out out/sweep
+	$(VENV)/bin/tribosim sweep --config config/paper.yaml --workers 2 --resolve-resonance --out out/sweep
 
 test: setup
 	$(PY) -m pytest

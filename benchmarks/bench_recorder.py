@@ -75,7 +75,8 @@ ex = SingleThreadedExecutor(); ex.add_node(n)
 t_end = time.monotonic() + 30
 while ("ready" not in st or pub.get_subscription_count() < 1) and time.monotonic() < t_end:
     ex.spin_once(timeout_sec=0.02)
-m = BearingKinematics(y=[1e-6, 2e-6], z=[0.0, 1.0], ydot=[0.0]*2, zdot=[0.0]*2, shaft_speed=[1e3]*2, shaft_angle=[0.0]*2)
+m = BearingKinematics(y=[1e-6, 2e-6], z=[0.0, 1.0], ydot=[0.0]*2, zdot=[0.0]*2,
+                      shaft_speed=[1e3]*2, shaft_angle=[0.0]*2)
 t0 = time.perf_counter()
 for i in range({n}):
     m.step = i; pub.publish(m)

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from tribo_interfaces.msg import BearingForces
 from tribo_interfaces.srv import ComputeBearingForces
 
@@ -93,9 +93,12 @@ def test_every_exchange_is_on_the_service_event_topic(service, ros_node, spin):
     events = []
     sub = ros_node.create_subscription(ComputeBearingForces.Event, "/test_bearing/_service_event",
                                        events.append,
-                                       QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+                                       QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                                                  durability=DurabilityPolicy.TRANSIENT_LOCAL))
     assert spin(ros_node, lambda: sub.get_publisher_count() >= 1, 30.0)
     call(kinematics_to_msg(_kin(11, (2e-6, 0.0), (0.0, 0.0))))
+    # the subscription saw the event writer, but the writer may match it a moment
+    # later: the writer is transient-local, so nothing published before is lost
     assert spin(ros_node, lambda: len(events) >= 2, 10.0), f"{len(events)} events"
     kinds = sorted(e.info.event_type for e in events)
     from service_msgs.msg import ServiceEventInfo

@@ -51,10 +51,12 @@ from .ros_params import sections_from_node
 BEARING_SECTIONS = ("bearing", "solids", "lubricant", "film_solver")
 
 #: QoS of the service event topic: reliable and deep enough that a recorder that
-#: is a few hundred steps behind loses nothing.
+#: is a few hundred steps behind loses nothing; transient-local because only the
+#: reader side (the recorder) can see that it matched this writer, and the writer
+#: may match it a moment later: the first exchanges are kept for a late match.
 SERVICE_EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                                reliability=ReliabilityPolicy.RELIABLE,
-                               durability=DurabilityPolicy.VOLATILE)
+                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def check_displacement_bounds(kin: BearingKinematicsSample, limit: float) -> None:

@@ -1,0 +1,212 @@
+"""``tribosim sweep``: the study's speed sweep, dry vs lubricated, with its figures and
+the validation report.
+
+Example::
+
+    tribosim sweep --out out/sweep                       # the study's sweep, preset
+    tribosim sweep --speeds 1000,12000,21000 --refine none --max-time 0.2 --out out/s
+
+Speeds in rpm at this edge (``START:STOP:STEP`` and/or comma lists; the default is
+the study's grid: every 1000 rpm from 1000 to 21,000, refined to 250 rpm between
+12,000 and 14,000). Each point runs until steady state (``--tolerance``,
+``--min-window``, ``--max-time``; :mod:`tribosim.sweep.steady_state`); then the
+envelopes at the inner race of the input bearing are written to ``DIR``:
+``envelopes.csv``, ``envelopes.json``, ``differences.csv``, ``traces.npz``, the PNG
+figures and ``report.md`` (our figures beside the study's).
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import math
+import time
+from pathlib import Path
+
+# the study's grid (tribosim.sweep.grid.STUDY_SPEEDS / STUDY_REFINE; not imported here
+# so that ``tribosim --help`` does not load numpy and the configuration models)
+STUDY_SPEEDS = "1000:21000:1000"
+STUDY_REFINE = "12000:14000:250"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default=None, metavar="FILE",
+                        help="configuration file (default: the paper preset)")
+    parser.add_argument("--models", default="dry,lubricated", metavar="LIST",
+                        help="bearing models, comma separated (default dry,lubricated)")
+    parser.add_argument("--speeds", default=STUDY_SPEEDS, metavar="RPM",
+                        help=f"speed grid, rpm: START:STOP:STEP and/or a comma list "
+                             f"(default {STUDY_SPEEDS})")
+    parser.add_argument("--refine", default=STUDY_REFINE, metavar="RPM",
+                        help=f"refinement band, rpm, same syntax, 'none' for none "
+                             f"(default {STUDY_REFINE})")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="worker processes (default: the CPU count; 0: in this process)")
+    parser.add_argument("--transport", choices=("embedded", "ros"), default="embedded",
+                        help="in-process fused loop (default) or one ROS 2 run per point")
+    parser.add_argument("--out", default="out/sweep", metavar="DIR",
+                        help="output folder (default out/sweep)")
+    parser.add_argument("--tolerance", type=float, default=None, metavar="TOL",
+                        help="steady state: largest relative envelope change between "
+                             "windows (default 0.01)")
+    parser.add_argument("--consecutive", type=int, default=None, metavar="N",
+                        help="steady state: comparisons in a row below the tolerance "
+                             "(default 2)")
+    parser.add_argument("--min-window", type=float, default=None, metavar="S",
+                        help="shortest analysis window, s; whole cage revolutions "
+                             "(default 0.1)")
+    parser.add_argument("--max-time", type=float, default=None, metavar="S",
+                        help="simulated-time cap per point, s (default 1.0; the ROS "
+                             "transport always runs it)")
+    parser.add_argument("--time-step", type=float, default=None, metavar="S",
+                        help="integration time step, s (default simulation.time_step)")
+    parser.add_argument("--resolve-resonance", action="store_true",
+                        help="add 250 rpm points between the coarse neighbours of each "
+                             "model's acceleration peak when it lies outside the refined "
+                             "band (both models), so the peak can be refined")
+    parser.add_argument("--no-campbell", action="store_true",
+                        help="skip the Campbell prediction of the mesh-order crossings")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _models(text: str) -> tuple[str, ...]:
+    models = tuple(m.strip() for m in text.split(",") if m.strip())
+    bad = [m for m in models if m not in ("dry", "lubricated")]
+    if not models or bad or len(set(models)) != len(models):
+        raise ValueError(f"--models = {text!r}: expected a comma list of 'dry' and/or "
+                         f"'lubricated'")
+    return models
+
+
+def run(args: argparse.Namespace) -> int:
+    from tribosim.config import RPM, load_config
+    from tribosim.sweep.grid import sweep_speeds
+    from tribosim.sweep.point import PointSettings, SweepPoint
+    from tribosim.sweep.runner import default_workers, run_sweep
+    from tribosim.sweep.steady_state import SteadyStateCriterion
+
+    cfg = load_config(args.config)
+    models = _models(args.models)
+    speeds = sweep_speeds(args.speeds, args.refine)
+    crit = SteadyStateCriterion.create(tolerance=args.tolerance, consecutive=args.consecutive,
+                                       min_window=args.min_window, max_time=args.max_time)
+    settings = PointSettings.create(criterion=crit, time_step=args.time_step)
+    workers = default_workers() if args.workers is None else args.workers
+    if workers < 0:
+        raise ValueError(f"--workers = {workers!r}: expected >= 0")
+    workers = min(workers, len(models) * speeds.size)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    points = [SweepPoint(m, float(w)) for m in models for w in speeds]
+    base_dir = cfg.path.parent if cfg.path else None
+    print(f"sweep: {len(points)} points ({', '.join(models)} x {speeds.size} speeds, "
+          f"{speeds[0] / RPM:.0f} to {speeds[-1] / RPM:.0f} rpm), {args.transport} "
+          f"transport, {workers} worker(s); steady state: change < "
+          f"{100 * crit.tolerance:g} % for {crit.consecutive} windows of >= "
+          f"{crit.min_window:g} s, cap {crit.max_time:g} s")
+    jobs = {} if args.no_campbell else _campbell_jobs(cfg.raw, models, speeds)
+    t0 = time.perf_counter()
+    results, job_results = run_sweep(cfg.raw, points, settings, workers=workers,
+                                     transport=args.transport, progress=not args.no_progress,
+                                     base_dir=base_dir, config_path=cfg.path,
+                                     run_root=out / "ros_runs", jobs=jobs)
+    if args.resolve_resonance:
+        results += _resolve(cfg, results, models, settings, workers, args, base_dir, out)
+    wall = time.perf_counter() - t0
+    res = _assemble(cfg, results, settings, args, workers, wall)
+    res.campbell.update({name.split(":", 1)[1]: value for name, value in job_results.items()})
+    files = write_outputs(res, out)
+    _print_summary(res, wall, files)
+    return 0
+
+
+def _assemble(cfg, results, settings, args, workers, wall):
+    from tribo_bearing_node.parameters import BearingParameters
+
+    from tribosim.sweep.result import SweepResult
+
+    bp = BearingParameters.from_config(cfg.raw)
+    teeth = int(cfg.raw.get("gear", {}).get("pinion", {}).get("teeth", 17))
+    sim = cfg.simulation
+    meta = {
+        "date": _dt.datetime.now().isoformat(timespec="seconds"),
+        "config": str(cfg.path) if cfg.path else None,
+        "transport": args.transport, "workers": workers, "wall_time_s": wall,
+        "time_step_s": settings.time_step or sim.time_step,
+        "radial_clearance_m": bp.bearing.radial_clearance,
+        "composite_roughness_m": bp.bearing.composite_roughness,
+        "unloaded_rule": bp.film_solver.unloaded_rule,
+        "damping_factor_s": bp.bearing.damping_factor,
+        "inner_raceway_radius_m": 0.5 * (bp.bearing.pitch_diameter - bp.bearing.roller_diameter),
+        "roller_radius_m": 0.5 * bp.bearing.roller_diameter,
+        "bearing": settings.bearing,
+        "total_steps": int(sum(p.steps for p in results)),
+    }
+    return SweepResult(results, settings, teeth, meta)
+
+
+def _resolve(cfg, results, models, settings, workers, args, base_dir, out) -> list:
+    """Extra points around the unrefined acceleration peaks (``--resolve-resonance``)."""
+    import numpy as np
+
+    from tribosim.config import RPM
+    from tribosim.sweep.point import SweepPoint
+    from tribosim.sweep.resonance import refinement_speeds
+    from tribosim.sweep.result import SweepResult
+    from tribosim.sweep.runner import run_points
+
+    first = SweepResult(list(results), settings)
+    extra: set[float] = set()
+    for m, r in first.resonances().items():
+        extra.update(float(w) for w in refinement_speeds(first.speeds(m), r))
+    if not extra:
+        return []
+    speeds = np.array(sorted(extra))
+    print(f"resolving the resonance peaks: {speeds.size} more speeds "
+          f"({', '.join(f'{w / RPM:.0f}' for w in speeds)} rpm)")
+    pts = [SweepPoint(m, float(w)) for m in models for w in speeds]
+    return run_points(cfg.raw, pts, settings, workers=min(workers, len(pts)),
+                      transport=args.transport, progress=not args.no_progress,
+                      base_dir=base_dir, config_path=cfg.path, run_root=out / "ros_runs")
+
+
+def _campbell_jobs(raw, models, speeds) -> dict:
+    """The Campbell prediction of each model as side jobs of the sweep's workers."""
+    from tribosim.sweep.resonance import campbell_crossings, excitation_orders
+
+    lo, hi = float(speeds.min()), float(speeds.max())
+    if hi <= lo:
+        return {}
+    orders = excitation_orders(raw)
+    return {f"campbell:{m}": (campbell_crossings, (raw, m, (lo, hi), orders)) for m in models}
+
+
+def write_outputs(res, out: Path) -> list[Path]:
+    """Every file of a sweep into ``out``."""
+    from tribosim.sweep.figures import write_figures
+    from tribosim.sweep.report import STUDY, write_report
+
+    files = [res.to_csv(out / "envelopes.csv"), res.to_json(out / "envelopes.json"),
+             res.differences_to_csv(out / "differences.csv"),
+             res.traces_to_npz(out / "traces.npz")]
+    figs = write_figures(res, out, STUDY)
+    files += figs
+    files.append(write_report(res, out / "report.md", [f.name for f in figs]))
+    return files
+
+
+def _print_summary(res, wall: float, files) -> None:
+    from tribosim.config import RPM
+
+    pts = res.points
+    steps = sum(p.steps for p in pts)
+    steady = sum(p.steady for p in pts)
+    print(f"{len(pts)} points in {wall:.1f} s wall ({steps:,} steps, "
+          f"{steps / max(wall, 1e-9):,.0f} steps/s; {steps / max(len(pts), 1):,.0f} "
+          f"steps per point); steady state reached at {steady}/{len(pts)} points")
+    for m, r in res.resonances().items():
+        print(f"  {m}: resonance at {r.rpm:.0f} rpm (mesh {r.mesh_frequency:.0f} Hz; "
+              f"grid peak {r.grid_speed / RPM:.0f} rpm, a_y p2p {r.amplitude:.1f} m/s2)")
+    shift = res.resonance_shift()
+    if shift is not None and math.isfinite(shift):
+        print(f"  shift lubricated - dry: {shift / RPM:+.0f} rpm")
+    print(f"written to {files[0].parent}/: " + ", ".join(f.name for f in files))

@@ -1,0 +1,261 @@
+"""Run the points of a sweep, in worker processes, with a progress bar.
+
+Every point is independent and deterministic, so the envelopes do not depend on
+the number of workers nor on which worker ran which point (tested bit for bit).
+Workers are separate processes (``concurrent.futures.ProcessPoolExecutor``,
+``spawn`` context, so nothing of the parent -- threads, an rclpy context -- is
+inherited); each loads the numba kernels from the disk cache once, in its
+initializer (a tiny run of each model), and then serves many points. Points are
+submitted in decreasing order of their estimated cost (steps of a window, doubled
+for the lubricated model's film iterations: low speeds first), so the last points
+to finish are short ones and the load stays balanced.
+
+Workers run single-threaded BLAS/OpenMP (``OPENBLAS_NUM_THREADS`` etc. = 1 in their
+environment, unless set by the user): the points are already parallel, and a
+multi-threaded BLAS in every worker oversubscribes the cores during each point's
+set-up (dense factorisations of the integrator and the static solve). Measured on
+the 2-core machine, full study sweep with 2 workers: 25.1 s -> 21.2 s.
+
+ROS transport: each point is one ``run_ros`` (:func:`.point.run_point_ros`); with
+several workers each worker runs its nodes in its own ROS domain
+(``ROS_DOMAIN_ID`` = the parent's + worker number, wrapped into 1..100).
+
+``workers = 0`` runs the points one after the other in this process (debugging).
+"""
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import os
+import time as _time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+from ..config import RPM
+from .point import (MODELS, PointResult, PointSettings, SweepPoint, point_config,
+                    run_point_embedded, run_point_ros)
+
+TRANSPORTS = ("embedded", "ros")
+
+# per-worker state, set by the initializer
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(domains, warm_raw: dict[str, Any] | None) -> None:
+    """Worker initializer: own ROS domain (if given), then warm the numba kernels."""
+    if domains is not None:
+        os.environ["ROS_DOMAIN_ID"] = str(domains.get())
+    if warm_raw is not None:
+        warm_up(warm_raw)
+
+
+def warm_up(raw: dict[str, Any]) -> None:
+    """Load the fused loop and the bearing kernels (both models) from the numba cache."""
+    from .steady_state import SteadyStateCriterion
+
+    tiny = PointSettings(criterion=SteadyStateCriterion(min_window=1e-4, max_time=1e-4,
+                                                        consecutive=1))
+    for model in MODELS:
+        run_point_embedded(raw, SweepPoint(model, 21000.0 * RPM), tiny)
+
+
+def _run_task(task: tuple) -> PointResult:
+    raw, point, settings, transport, base_dir, config_path, run_root = task
+    if transport == "ros":
+        return run_point_ros(raw, point, settings, config_path=config_path, run_root=run_root)
+    return run_point_embedded(raw, point, settings, base_dir=base_dir)
+
+
+def estimated_cost(raw: dict[str, Any], point: SweepPoint, settings: PointSettings) -> float:
+    """Relative cost of a point (steps of its window, x2 for the lubricated model)."""
+    _, chunk, _, _ = point_config(raw, point, settings)
+    return chunk * (2.0 if point.model == "lubricated" else 1.0)
+
+
+def domain_ids(workers: int, base: int | None = None) -> list[int]:
+    """ROS domains of ``workers`` workers: the base domain, then the next ones (1..100).
+
+    Examples
+    --------
+    >>> domain_ids(3, base=99)
+    [99, 100, 1]
+    """
+    b = int(os.environ.get("ROS_DOMAIN_ID", "0")) if base is None else int(base)
+    return [b] + [1 + (b + i - 1) % 100 for i in range(1, workers)]
+
+
+def run_points(raw: dict[str, Any], points: Sequence[SweepPoint],
+               settings: PointSettings | None = None, workers: int = 1,
+               transport: str = "embedded", progress: bool = True,
+               base_dir: str | Path | None = None, config_path: str | Path | None = None,
+               run_root: str | Path = "out/ros_runs") -> list[PointResult]:
+    """Run every point; results in the order of ``points``.
+
+    Parameters
+    ----------
+    raw : dict
+        Configuration sections.
+    points : sequence of SweepPoint
+    settings : PointSettings
+    workers : int
+        Worker processes (0: in this process).
+    transport : {"embedded", "ros"}
+    progress : bool
+        tqdm bar: points done, simulated steps per second, ETA.
+    base_dir, config_path : path, optional
+        Directory and path of the configuration file.
+    run_root : path
+        ROS transport: where the nodes' run folders go.
+    """
+    return run_sweep(raw, points, settings, workers, transport, progress, base_dir,
+                     config_path, run_root)[0]
+
+
+def run_sweep(raw: dict[str, Any], points: Sequence[SweepPoint],
+              settings: PointSettings | None = None, workers: int = 1,
+              transport: str = "embedded", progress: bool = True,
+              base_dir: str | Path | None = None, config_path: str | Path | None = None,
+              run_root: str | Path = "out/ros_runs",
+              jobs: Mapping[str, tuple[Callable, tuple]] | None = None
+              ) -> tuple[list[PointResult], dict[str, Any]]:
+    """:func:`run_points`, plus side ``jobs`` run by the same workers.
+
+    Parameters
+    ----------
+    jobs : mapping of name -> (function, args), optional
+        Picklable top-level functions (e.g. the Campbell prediction of each model),
+        submitted before the points so that they overlap with them; in this process
+        after the points when ``workers`` is 0.
+
+    Returns
+    -------
+    (list of PointResult, dict of name -> job result)
+    """
+    if transport not in TRANSPORTS:
+        raise ValueError(f"transport = {transport!r}: expected one of {list(TRANSPORTS)}")
+    if not isinstance(workers, int) or workers < 0:
+        raise ValueError(f"workers = {workers!r}: expected an integer >= 0")
+    settings = settings or PointSettings()
+    points = list(points)
+    if not points:
+        raise ValueError("points = []: expected at least one sweep point")
+    base = None if base_dir is None else str(base_dir)
+    cfg = None if config_path is None else str(config_path)
+    tasks = [(raw, p, settings, transport, base, cfg, str(run_root)) for p in points]
+    order = sorted(range(len(points)), key=lambda i: -estimated_cost(raw, points[i], settings))
+    results: list[PointResult | None] = [None] * len(points)
+    job_results: dict[str, Any] = {}
+    jobs = dict(jobs or {})
+    bar = _Progress(len(points), transport, progress)
+    try:
+        if workers == 0:
+            for i in order:
+                results[i] = _run_task(tasks[i])
+                bar.done(results[i])
+            job_results = {name: fn(*args) for name, (fn, args) in jobs.items()}
+        else:
+            with _worker_environment():
+                _run_pool(tasks, order, results, jobs, job_results, workers, transport, raw,
+                          bar)
+    finally:
+        bar.close()
+    return [r for r in results if r is not None], job_results
+
+
+#: Thread-count variables set to 1 for the worker processes (see the module notes).
+SINGLE_THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def _worker_environment():
+    """Single-threaded BLAS for the processes spawned inside (unless the user set it)."""
+    saved = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
+    for k in SINGLE_THREAD_ENV:
+        os.environ.setdefault(k, "1")
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def _run_pool(tasks, order, results, jobs, job_results, workers, transport, raw, bar) -> None:
+    ctx = mp.get_context("spawn")
+    domains = None
+    if transport == "ros":
+        domains = ctx.Queue()
+        for d in domain_ids(workers):
+            domains.put(d)
+    warm = raw if transport == "embedded" else None
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
+                             initargs=(domains, warm)) as pool:
+        futures: dict[Any, tuple[str, Any]] = {}
+        for name, (fn, args) in jobs.items():
+            futures[pool.submit(fn, *args)] = ("job", name)
+        for i in order:
+            futures[pool.submit(_run_task, tasks[i])] = ("point", i)
+        pending = set(futures)
+        try:
+            while pending:
+                done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                for f in done:
+                    kind, key = futures[f]
+                    if kind == "job":
+                        job_results[key] = f.result()
+                    else:
+                        results[key] = f.result()
+                        bar.done(results[key])
+                bar.refresh()
+        except BaseException:
+            for f in pending:
+                f.cancel()
+            raise
+
+
+class _Progress:
+    """tqdm bar of a sweep: points done, steps/s (simulated steps per wall second), ETA."""
+
+    def __init__(self, total: int, transport: str, enabled: bool):
+        self.t0 = _time.perf_counter()
+        self.steps = 0
+        self.steady = 0
+        self.n = 0
+        self.bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="point", desc=f"sweep ({transport})",
+                            mininterval=0.5, dynamic_ncols=True)
+
+    def done(self, res: PointResult) -> None:
+        self.n += 1
+        self.steps += res.steps
+        self.steady += int(res.steady)
+        if self.bar is not None:
+            self.bar.update(1)
+            self.refresh()
+
+    def refresh(self) -> None:
+        if self.bar is not None:
+            el = max(_time.perf_counter() - self.t0, 1e-9)
+            self.bar.set_postfix_str(f"{self.steps / el:,.0f} steps/s, steady "
+                                     f"{self.steady}/{self.n}", refresh=False)
+            self.bar.refresh()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+    @property
+    def wall_time(self) -> float:
+        return _time.perf_counter() - self.t0
+
+
+def default_workers() -> int:
+    """CPU count (at least 1)."""
+    return max(1, os.cpu_count() or 1)
+
