@@ -1,33 +1,11 @@
-"""Turn pydantic validation errors into one readable ``ValueError`` message.
+"""Validation helpers of the shaft package.
 
-The physics packages must not import :mod:`tribosim`, so this small formatter is
-repeated here (same output format as ``tribosim.config.format_validation_error``):
-one ``section.field = value: message`` part per error.
+The error formatter (one ``section.field = value: message`` part per error) is the
+bearing package's, shared by the shaft package and tribosim.
 """
 from __future__ import annotations
 
-from pydantic import ValidationError
-
-
-def format_validation_error(exc: ValidationError, section: str = "") -> str:
-    """One ``section.field = value: message`` part per error, joined by ``"; "``.
-
-    Parameters
-    ----------
-    exc : pydantic.ValidationError
-        The error raised by ``model_validate``.
-    section : str
-        Dotted prefix naming the configuration section (e.g. ``"shaft"``).
-
-    Returns
-    -------
-    str
-    """
-    parts = []
-    for err in exc.errors():
-        loc = ".".join(str(p) for p in (section, *err["loc"]) if p != "")
-        parts.append(f"{loc} = {err.get('input')!r}: {err['msg']}")
-    return "; ".join(parts)
+from tribo_bearing_node._validation import format_validation_error  # noqa: F401 (re-export)
 
 
 def section(raw: dict, name: str) -> dict:

@@ -1,8 +1,8 @@
 """Turning pydantic validation errors into the project's ``ValueError`` messages.
 
 Every message part reads ``section.field = value: what was expected`` so a user
-can find the offending line of the YAML file. (The same formatter exists in
-:mod:`tribosim.config`; the physics packages must not import tribosim.)
+can find the offending line of the YAML file. The shaft package and tribosim use
+this formatter too (physics packages must not import tribosim, which depends on them).
 """
 from __future__ import annotations
 

@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from tribo_bearing_node._validation import format_validation_error
 
 #: The preset of the study, shipped with the repository.
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "paper.yaml"
@@ -36,16 +37,6 @@ class SimulationParameters(BaseModel):
                              description="integration time step, s")
     duration: float = Field(0.2, gt=0.0, allow_inf_nan=False, description="simulated time, s")
     roller_decimation: int = Field(10, ge=1, description="per-roller output every N steps")
-
-
-def format_validation_error(exc: ValidationError, section: str = "") -> str:
-    """One line per problem: ``section.field = value: expected ...``."""
-    lines = []
-    for err in exc.errors():
-        loc = ".".join(str(p) for p in (section, *err["loc"]) if p != "")
-        value = err.get("input")
-        lines.append(f"{loc} = {value!r}: {err['msg']}")
-    return "; ".join(lines)
 
 
 def load_yaml(path: str | Path | None = None) -> dict[str, Any]:
