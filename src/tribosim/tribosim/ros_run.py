@@ -20,7 +20,7 @@ from typing import Any, Optional
 
 import yaml
 
-from .config import Config
+from .config import RPM, Config
 from .processes import NodeProcess, executable
 
 #: Where runs land, relative to the current directory.
@@ -43,7 +43,7 @@ class RosRunResult:
 
 def default_run_name(config: Config) -> str:
     sim = config.simulation
-    rpm = sim.speed * 60.0 / (2.0 * 3.141592653589793)
+    rpm = sim.speed / RPM
     stamp = _dt.datetime.now().strftime("%Y%m%d_%H%M%S")
     return f"{stamp}_{sim.model}_{rpm:.0f}rpm"
 
@@ -83,9 +83,11 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     def on_line(node: str, line: str) -> None:
         if node == "shaft_dynamics" and line.startswith("STEP0") and first_step[0] is None:
             first_step[0] = time.monotonic()
-        if not quiet and node == "shaft_dynamics" and not line.startswith("STEP0"):
+        if quiet:
+            return
+        if node == "shaft_dynamics" and not line.startswith("STEP0"):
             print(f"[{node}] {line}", flush=True)
-        elif not quiet and ("ERROR" in line or "error" in line):
+        elif "ERROR" in line or "error" in line:
             print(f"[{node}] {line}", file=sys.stderr, flush=True)
 
     def start(node: str, argv: list[str]) -> NodeProcess:
