@@ -66,8 +66,11 @@ class ShaftDynamicsMaster(Node):
         self.wait_for_recorder = bool(self._param("wait_for_recorder", False))
         self.result_file = str(self._param("result_file", ""))
         self.clock_decimation = int(self._param("clock_decimation", 10))
-        if self.clock_decimation < 1:
-            raise ValueError(f"clock_decimation = {self.clock_decimation}: expected >= 1 step")
+        # the excitation node runs at most `window` (default 200) steps ahead of /clock:
+        # a clock coarser than that would stall the lockstep until the timeout
+        if not 1 <= self.clock_decimation <= 100:
+            raise ValueError(f"clock_decimation = {self.clock_decimation}: expected 1 to 100 steps "
+                             f"(below the excitation node's run-ahead window)")
         service = str(self._param("service_name", "compute_bearing_forces"))
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", CLOCK_QOS)
         self.kin_pub = self.create_publisher(BearingKinematics, "bearing_kinematics", STEP_QOS)
