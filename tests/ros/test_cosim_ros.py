@@ -5,8 +5,8 @@
 - the bag holds every step's kinematics and excitation and every request/response
   pair of the bearing service, decodes completely with mcap-ros2-support and with
   rclpy's deserialiser, and its metadata.yaml matches the file;
-- the bearing node killed mid-run: the master exits non-zero within the timeout
-  naming it, and the bag written so far decodes.
+- the bearing (or excitation) node killed mid-run: the master exits non-zero within
+  the timeout naming it, and the bag written so far decodes.
 """
 from __future__ import annotations
 
@@ -156,8 +156,10 @@ def test_metadata_yaml_matches_the_file(ros_run):
     assert meta["relative_file_paths"] == [_mcap(bag_dir).name]
 
 
-def test_bearing_node_killed_mid_run(tmp_path):
-    """The master stops within the timeout naming the bearing node; the bag decodes."""
+@pytest.mark.parametrize("victim, named", [("bearing_service", "bearing node"),
+                                           ("excitation", "excitation node")])
+def test_peer_killed_mid_run(tmp_path, victim, named):
+    """The master stops within the timeout naming the silent peer; the bag decodes."""
     cfg = _config(2.0)  # far longer than the test lets it run
     config_file, params = write_run_files(cfg, tmp_path)
     ros = ["--ros-args", "--params-file", str(params), "-p", "use_sim_time:=true"]
@@ -171,7 +173,7 @@ def test_bearing_node_killed_mid_run(tmp_path):
     try:
         start("recorder", [executable("recorder"), "--bag", str(bag_dir), "--config",
                            str(config_file), *ros])
-        bearing = start("bearing_service", [executable("bearing_service"), *ros])
+        start("bearing_service", [executable("bearing_service"), *ros])
         start("excitation", [executable("excitation"), *ros, "-p", "expected_subscribers:=2"])
         master = start("shaft_dynamics", [executable("shaft_dynamics"), *ros, "-p", "timeout:=2.0",
                                           "-p", "wait_for_recorder:=true"])
@@ -182,13 +184,13 @@ def test_bearing_node_killed_mid_run(tmp_path):
             time.sleep(0.05)
         time.sleep(0.5)  # let it run some hundred steps
         assert master.proc.poll() is None, "run ended before the kill"
-        bearing.proc.kill()
+        procs[victim].proc.kill()
         killed = time.monotonic()
         rc = master.wait(timeout=30)
         stopped_after = time.monotonic() - killed
         assert rc not in (0, None), f"master exit code {rc}"
         assert stopped_after < 2.0 + 3.0, f"master took {stopped_after:.1f} s to stop"
-        assert "bearing" in master.tail(5) and "2.0 s" in master.tail(5), master.tail(5)
+        assert named in master.tail(5) and "2.0 s" in master.tail(5), master.tail(5)
     finally:
         for name in ("shaft_dynamics", "excitation", "bearing_service", "recorder"):
             if name in procs:
