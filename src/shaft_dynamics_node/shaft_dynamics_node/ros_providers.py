@@ -81,16 +81,20 @@ class RosBearingProvider:
         self.client = client
         self.publisher = kinematics_publisher
         self.timeout = timeout
+        from tribo_interfaces.srv import ComputeBearingForces
+
+        # one request object for the run, refilled each step (call_async serialises
+        # it before returning, so reuse is safe)
+        self.request = ComputeBearingForces.Request()
+        self.request.kinematics.header.frame_id = "shaft"
         self.publish_time = 0.0  # s in converting and publishing the kinematics
         self.call_time = 0.0     # s from sending the request to having the decoded answer
 
     def compute(self, kinematics: BearingKinematicsSample,
                 want_rollers: bool = False) -> BearingForcesSample:
-        from tribo_interfaces.srv import ComputeBearingForces
-
         t0 = _time.perf_counter()
-        request = ComputeBearingForces.Request()
-        request.kinematics = kinematics_to_msg(kinematics)
+        request = self.request
+        kinematics_to_msg(kinematics, msg=request.kinematics)
         request.want_rollers = bool(want_rollers)
         # publish first: published while the bearing node computes, the kinematics
         # competed with it for the CPU and the step got slower (measured 867 -> 798 steps/s)

@@ -108,9 +108,10 @@ class ShaftDynamicsMaster(Node):
                 raise PeerTimeout(f"start-up: {what} not discovered within {self.startup_timeout} s")
 
     def publish_clock(self, t: float) -> None:
+        from tribo_bearing_node.conversions import set_stamp
+
         msg = ClockMsg()
-        ns = int(round(t * 1e9))
-        msg.clock.sec, msg.clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+        set_stamp(msg.clock, t)
         self.clock_pub.publish(msg)
 
     def flush(self) -> None:

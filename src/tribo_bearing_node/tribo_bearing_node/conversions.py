@@ -33,17 +33,29 @@ def from_float_array(values) -> np.ndarray:
     return np.asarray(values, dtype=np.float64)
 
 
+def set_stamp(stamp: Time, time: float) -> None:
+    """Write simulation time (s) into a builtin_interfaces/Time in place (ns rounding)."""
+    ns = int(round(time * 1e9))
+    stamp.sec, stamp.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def stamp_from_time(time: float) -> Time:
     """Simulation time (s) -> builtin_interfaces/Time, rounded to the nanosecond."""
-    ns = int(round(time * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    stamp = Time()
+    set_stamp(stamp, time)
+    return stamp
 
 
-def kinematics_to_msg(k: BearingKinematicsSample) -> BearingKinematics:
-    """BearingKinematicsSample -> BearingKinematics message."""
-    msg = BearingKinematics()
-    msg.header.stamp = stamp_from_time(k.time)
-    msg.header.frame_id = "shaft"
+def kinematics_to_msg(k: BearingKinematicsSample,
+                      msg: BearingKinematics | None = None) -> BearingKinematics:
+    """BearingKinematicsSample -> BearingKinematics message.
+
+    Fills ``msg`` in place when given (the master reuses one request per run:
+    rclpy message construction costs more than the copy of the values)."""
+    if msg is None:
+        msg = BearingKinematics()
+        msg.header.frame_id = "shaft"
+    set_stamp(msg.header.stamp, k.time)
     msg.step = int(k.step)
     msg.time = float(k.time)
     for name in ("y", "z", "ydot", "zdot", "shaft_speed", "shaft_angle"):
