@@ -5,7 +5,10 @@
 2. Lockstep: ``tribosim run --transport ros`` at the preset point (four processes,
    recording on), steps per second of the master's loop, and start-up time from
    the launcher's start to the master's first step.
-Prints both and the ratio (target: lockstep >= 50 % of the ping rate, >= 2,500 steps/s).
+3. The null lockstep (``bench_ros_floor.py``): the same four processes and messages
+   with no physics and the leanest rclpy path, the ceiling of the protocol here.
+Prints all three and the ratios (target: lockstep >= 50 % of the ping rate,
+>= 2,500 steps/s).
 
     .venv/bin/python benchmarks/bench_ros.py [--steps N] [--pings N]
 """
@@ -87,6 +90,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--pings", type=int, default=5000)
+    ap.add_argument("--null-steps", type=int, default=10000, help="null-lockstep steps (0: skip)")
     a = ap.parse_args()
     ping, lat = ping_rate(a.pings)
     p50, p99 = lat[len(lat) // 2], lat[min(len(lat) - 1, math.ceil(0.99 * len(lat)))]
@@ -96,6 +100,12 @@ def main() -> None:
     print(f"lockstep   : {rate:8.0f} steps/s over ROS ({a.steps} steps, recording on)")
     print(f"ratio      : {rate / ping:8.2f} of the raw ping rate (target >= 0.50)")
     print(f"start-up   : {startup:8.2f} s from launch to the first step; whole run {wall:.1f} s")
+    if a.null_steps > 0:
+        from bench_ros_floor import report_null_lockstep
+
+        ceiling = report_null_lockstep(a.null_steps)
+        print(f"ceiling    : {ceiling / ping:8.2f} of the raw ping rate for the null lockstep; the "
+              f"project's lockstep is {rate / ceiling:.2f} of it")
 
 
 if __name__ == "__main__":
