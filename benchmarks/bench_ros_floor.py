@@ -83,6 +83,15 @@ class _Waiter:
         return got
 
 
+def _die_with_parent() -> None:
+    """A role process gets SIGKILL when the benchmark process ends (Linux prctl)."""
+    import ctypes
+    import signal
+
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
 def _start(role: str, *extra: str) -> subprocess.Popen:
     p = subprocess.Popen([sys.executable, __file__, "--role", role, *extra],
                          stdout=subprocess.PIPE, text=True)
@@ -403,6 +412,7 @@ def main() -> None:
                          + "; ".join(f"{k}: {v}" for k, v in BEARINGS.items()))
     a = ap.parse_args()
     if a.role:
+        _die_with_parent()
         roles = {"bearing": role_bearing, "bearing-events": role_bearing_events,
                  "recorder": role_recorder, "echo": role_echo,
                  "excitation": lambda: role_excitation(a.steps)}
