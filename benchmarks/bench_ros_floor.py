@@ -19,7 +19,12 @@ Two measurements, beside the project's own lockstep (``bench_ros.py``):
    issue's protocol over rclpy and Fast DDS here; the recorder counts what it
    received, so the ceiling is not bought by losing messages.
 
-    .venv/bin/python benchmarks/bench_ros_floor.py [--steps N] [--pings N] [--real-bearing]
+    .venv/bin/python benchmarks/bench_ros_floor.py [--steps N] [--pings N]
+        [--bearing null|events|node] [--protocol service|topics]
+
+``--protocol topics`` measures what a changed protocol would buy: the bearing
+answers over a topic pair (kinematics in, ``BearingForces`` out) instead of the
+introspected service.
 
 ``bench_ros.py`` runs the null lockstep beside the project's lockstep and prints
 the ratio of the two.
@@ -167,6 +172,28 @@ def role_bearing() -> None:
             h.service_send_response(resp, header.request_id)
 
 
+def role_bearing_topics() -> None:
+    """The bearing answer over a topic pair: kinematics in, BearingForces out (no service)."""
+    import rclpy
+    from shaft_dynamics_node.shaft_dynamics import STEP_QOS
+    from tribo_interfaces.msg import BearingForces, BearingKinematics
+
+    _, plain, with_rollers, _, _ = _sample_messages()
+    rclpy.init()
+    node = rclpy.create_node("floor_bearing")
+    pub = node.create_publisher(BearingForces, "floor_forces_topic", STEP_QOS)
+    sub = node.create_subscription(BearingKinematics, "floor_kinematics", lambda m: None, STEP_QOS)
+    waiter = _Waiter(node, "subscription", sub.handle)
+    print("READY", flush=True)
+    while True:
+        waiter.wait()
+        while (got := sub.handle.take_message(BearingKinematics, False)) is not None:
+            step = int(got[0].step)
+            forces = (with_rollers if step % ROLLER_DECIMATION == 0 else plain).forces
+            forces.step = step
+            pub.publish(forces)
+
+
 def role_bearing_events() -> None:
     """As role_bearing, dispatched by the EventsExecutor like the project's nodes."""
     import rclpy
@@ -223,13 +250,14 @@ def role_recorder() -> None:
     from rosgraph_msgs.msg import Clock
     from shaft_dynamics_node.shaft_dynamics import STEP_QOS
     from tribo_bearing_node.bearing_service import SERVICE_EVENT_QOS
-    from tribo_interfaces.msg import BearingKinematics, ExcitationState, RollerStatesStamped
+    from tribo_interfaces.msg import BearingForces, BearingKinematics, ExcitationState, RollerStatesStamped
     from tribo_interfaces.srv import ComputeBearingForces
     from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
     rclpy.init()
     node = rclpy.create_node("floor_recorder")
     topics = [(BearingKinematics, "floor_kinematics", STEP_QOS),
+              (BearingForces, "floor_forces_topic", STEP_QOS),
               (RollerStatesStamped, "floor_roller_states", STEP_QOS),
               (ExcitationState, "floor_excitation", excitation_qos(WINDOW)),
               (Clock, "/floor_clock", CLOCK_QOS),
@@ -327,24 +355,33 @@ BEARINGS = {
 }
 
 
-def null_lockstep(steps: int, bearing: str = "null") -> tuple[float, dict[str, int], dict[str, float]]:
-    """The run's message set without physics: (steps/s, recorder counts, CPU per step of each process, s)."""
+def null_lockstep(steps: int, bearing: str = "null",
+                  protocol: str = "service") -> tuple[float, dict[str, int], dict[str, float]]:
+    """The run's message set without physics: (steps/s, recorder counts, CPU per step of each process, s).
+
+    ``protocol="topics"``: the bearing answers over a topic pair instead of the
+    service (the kinematics topic is the request; ``BearingForces`` comes back on
+    its own topic, which the recorder records instead of the service events).
+    """
     import rclpy
     from rosgraph_msgs.msg import Clock
     from shaft_dynamics_node.shaft_dynamics import CLOCK_QOS, STEP_QOS
     from excitation_node.excitation import excitation_qos
-    from tribo_interfaces.msg import BearingKinematics, ExcitationState, RollerStatesStamped
+    from tribo_interfaces.msg import BearingForces, BearingKinematics, ExcitationState, RollerStatesStamped
     from tribo_interfaces.srv import ComputeBearingForces
 
     req, _, _, rollers, _ = _sample_messages()
+    topics = protocol == "topics"
+    if topics and bearing != "null":
+        raise SystemExit("--protocol topics runs with the null bearing only")
     procs = {"recorder": subprocess.Popen([sys.executable, __file__, "--role", "recorder"],
                                           stdout=subprocess.PIPE, stdin=subprocess.PIPE, text=True)}
     assert procs["recorder"].stdout.readline().startswith("READY")
     import tempfile
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_ros_floor_"))
-    procs["bearing"] = (_real_bearing_node(tmp) if bearing == "node" else
-                        _start({"null": "bearing", "events": "bearing-events"}[bearing]))
+    procs["bearing"] = (_real_bearing_node(tmp) if bearing == "node" else _start(
+        "bearing-topics" if topics else {"null": "bearing", "events": "bearing-events"}[bearing]))
     procs["excitation"] = _start("excitation", "--steps", str(steps))
     try:
         rclpy.init()
@@ -354,13 +391,21 @@ def null_lockstep(steps: int, bearing: str = "null") -> tuple[float, dict[str, i
         roller_pub = node.create_publisher(RollerStatesStamped, "floor_roller_states", STEP_QOS)
         exc_sub = node.create_subscription(ExcitationState, "floor_excitation", lambda m: None,
                                            excitation_qos(WINDOW))
-        client = node.create_client(ComputeBearingForces, "floor_forces")
-        _wait_matched(client.service_is_ready, "the service")
+        if topics:
+            forces_sub = node.create_subscription(BearingForces, "floor_forces_topic", lambda m: None,
+                                                  STEP_QOS)
+            _wait_matched(lambda: forces_sub.get_publisher_count() >= 1, "the forces publisher")
+            _wait_matched(lambda: kin_pub.get_subscription_count() >= 2, "the kinematics subscribers")
+            resp_wait = _Waiter(node, "subscription", forces_sub.handle)
+        else:
+            client = node.create_client(ComputeBearingForces, "floor_forces")
+            _wait_matched(client.service_is_ready, "the service")
+            resp_wait = _Waiter(node, "client", client.handle)
         _wait_matched(lambda: kin_pub.get_subscription_count() >= 1, "the kinematics subscriber")
         _wait_matched(lambda: roller_pub.get_subscription_count() >= 1, "the roller-state subscriber")
         _wait_matched(lambda: clock_pub.get_subscription_count() >= 2, "the /clock subscribers")
         _wait_matched(lambda: exc_sub.get_publisher_count() >= 1, "the excitation publisher")
-        exc_wait, resp_wait = _Waiter(node, "subscription", exc_sub.handle), _Waiter(node, "client", client.handle)
+        exc_wait = _Waiter(node, "subscription", exc_sub.handle)
         Resp, clock, buffered = ComputeBearingForces.Response, Clock(), set()
         t0 = time.perf_counter()
         cpu0 = {"master": _self_cpu(), **{k: _proc_cpu(p.pid) for k, p in procs.items()}}
@@ -373,11 +418,15 @@ def null_lockstep(steps: int, bearing: str = "null") -> tuple[float, dict[str, i
             req.kinematics.step = n
             req.want_rollers = n % ROLLER_DECIMATION == 0
             kin_pub.publish(req.kinematics)
-            client.handle.send_request(req)
-            _, resp = resp_wait.take(lambda: (r if (r := client.handle.take_response(Resp))[0] else None),
-                                     "the bearing process")
-            if resp.forces.step != n:
-                raise SystemExit(f"null lockstep: answer for step {resp.forces.step}, expected {n}")
+            if topics:
+                forces = resp_wait.take(lambda: forces_sub.handle.take_message(BearingForces, False),
+                                        "the bearing process")[0]
+            else:
+                client.handle.send_request(req)
+                forces = resp_wait.take(lambda: (r if (r := client.handle.take_response(Resp))[0] else None),
+                                        "the bearing process")[1].forces
+            if forces.step != n:
+                raise SystemExit(f"null lockstep: answer for step {forces.step}, expected {n}")
             if req.want_rollers:
                 rollers.step = n
                 roller_pub.publish(rollers)
@@ -404,9 +453,12 @@ def null_lockstep(steps: int, bearing: str = "null") -> tuple[float, dict[str, i
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--role", choices=["bearing", "bearing-events", "excitation", "recorder", "echo"])
+    ap.add_argument("--role", choices=["bearing", "bearing-events", "bearing-topics", "excitation", "recorder", "echo"])
     ap.add_argument("--steps", type=int, default=10000, help="null-lockstep steps")
     ap.add_argument("--pings", type=int, default=10000, help="topic ping-pong round trips")
+    ap.add_argument("--protocol", choices=["service", "topics"], default="service",
+                    help="the bearing exchange: the issue's service (default) or a topic pair "
+                         "(what a protocol change would buy; null bearing only)")
     ap.add_argument("--bearing", choices=list(BEARINGS), default="null",
                     help="what answers the null lockstep's service calls: "
                          + "; ".join(f"{k}: {v}" for k, v in BEARINGS.items()))
@@ -414,6 +466,7 @@ def main() -> None:
     if a.role:
         _die_with_parent()
         roles = {"bearing": role_bearing, "bearing-events": role_bearing_events,
+                 "bearing-topics": role_bearing_topics,
                  "recorder": role_recorder, "echo": role_echo,
                  "excitation": lambda: role_excitation(a.steps)}
         roles[a.role]()
@@ -421,17 +474,23 @@ def main() -> None:
     rate, cpu_ping, cpu_echo = delivery_cost(a.pings)
     print(f"topic ping-pong : {rate:8.0f} round trips/s; CPU per round trip {cpu_ping * 1e6:.0f} us "
           f"(pinger) + {cpu_echo * 1e6:.0f} us (echo): {(cpu_ping + cpu_echo) * 5e5:.0f} us per delivery")
-    report_null_lockstep(a.steps, a.bearing)
+    report_null_lockstep(a.steps, a.bearing, a.protocol)
 
 
-def report_null_lockstep(steps: int, bearing: str = "null") -> float:
+def report_null_lockstep(steps: int, bearing: str = "null", protocol: str = "service") -> float:
     """Run the null lockstep, print its figures (and anything lost), return steps/s."""
-    steps_s, counts, cpu = null_lockstep(steps, bearing)
+    steps_s, counts, cpu = null_lockstep(steps, bearing, protocol)
     expect = {"floor_kinematics": steps, "floor_excitation": steps,
-              "floor_roller_states": -(-steps // ROLLER_DECIMATION),
-              "floor_forces/_service_event": 2 * steps}
+              "floor_roller_states": -(-steps // ROLLER_DECIMATION)}
+    if protocol == "topics":
+        expect["floor_forces_topic"] = steps
+    else:
+        expect["floor_forces/_service_event"] = 2 * steps
+    counts = {k: v for k, v in counts.items() if v or k in expect}
     lost = {k: v - counts.get(k, 0) for k, v in expect.items() if counts.get(k, 0) != v}
     what = "no physics" if bearing == "null" else f"bearing: {BEARINGS[bearing]}"
+    if protocol == "topics":
+        what += ", bearing over a topic pair"
     print(f"null lockstep   : {steps_s:8.0f} steps/s ({steps} steps, {what}); CPU of the four "
           f"processes per step {sum(cpu.values()) * 1e6:.0f} us ("
           + ", ".join(f"{k} {v * 1e6:.0f}" for k, v in cpu.items()) + f" us); recorder got {counts}"
