@@ -286,7 +286,6 @@ def role_recorder() -> None:
             return
 
 
-# -- the measurements --------------------------------------------------------------------
 def role_echo() -> None:
     import rclpy
     from shaft_dynamics_node.shaft_dynamics import STEP_QOS
@@ -304,6 +303,7 @@ def role_echo() -> None:
             pub.publish(got[0])
 
 
+# -- the measurements --------------------------------------------------------------------
 def delivery_cost(n: int) -> tuple[float, float, float]:
     """Topic ping-pong: (round trips/s, CPU per round trip of the pinger, of the echo), s."""
     import rclpy
