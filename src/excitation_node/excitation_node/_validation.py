@@ -5,8 +5,9 @@ value and what was expected. Inside the physics classes that is a
 :class:`FieldError`; in the pydantic parameter models the same exception is
 wrapped by pydantic, and :func:`format_validation_error` turns the wrapped
 errors back into ``section.field = value: expected ...`` parts, one per problem.
-(The project's ``tribosim`` has an equivalent formatter; a physics package must
-not import ``tribosim``, hence this copy.)
+(``tribo_bearing_node._validation`` has the plain formatter the other packages
+share; this one also unwraps :class:`FieldError` and reports missing fields, which
+the excitation models need.)
 """
 from __future__ import annotations
 
@@ -16,9 +17,8 @@ from typing import Any
 
 import numpy as np
 from pydantic import ValidationError
+from tribo_bearing_node.units import RPM
 
-RPM = 2.0 * math.pi / 60.0
-"""rad/s per rpm."""
 
 
 class FieldError(ValueError):

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from tribo_bearing_node.units import RPM
 
 from excitation_node.interface import ExcitationSample
 
@@ -204,7 +205,7 @@ class ExcitationSeries:
             ax.set_ylabel("amplitude [N]")
             ax.set_title("amplitude spectrum (DC removed)", fontsize="small")
             ax.legend(loc="best", fontsize="small")
-        speed_rpm = float(self.shaft_speed[0]) * 60.0 / (2.0 * np.pi) if len(self) else 0.0
+        speed_rpm = float(self.shaft_speed[0]) / RPM if len(self) else 0.0
         fig.suptitle(f"Excitation at the pinion node, {speed_rpm:.0f} rpm")
         fig.tight_layout()
         path = Path(path)

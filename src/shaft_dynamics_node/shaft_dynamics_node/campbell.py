@@ -25,6 +25,7 @@ from typing import Any, Sequence
 
 import numpy as np
 from scipy.optimize import brentq
+from tribo_bearing_node.units import RPM
 
 from .assembly import ShaftModel
 from .integrator import StructuralSystem
@@ -32,7 +33,6 @@ from .modal import ModalResult, modal_analysis
 from .parameters import ShaftParameters
 from .static import static_equilibrium
 
-_RPM = 2.0 * math.pi / 60.0
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class Crossing:
 
     @property
     def rpm(self) -> float:
-        return self.speed / _RPM
+        return self.speed / RPM
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,7 @@ class CampbellResult:
 
     def crossing_table(self) -> str:
         """Crossing speeds, one per line (rpm, Hz)."""
-        lo, hi = self.speeds[0] / _RPM, self.speeds[-1] / _RPM
+        lo, hi = self.speeds[0] / RPM, self.speeds[-1] / RPM
         lines = [f"{self.model}: crossings of the order lines ({lo:.0f} to {hi:.0f} rpm)"]
         for k in self.orders:
             cs = sorted((c for c in self.crossings if c.order == k), key=lambda c: c.speed)
@@ -121,7 +121,7 @@ class CampbellResult:
                        + [f"b{b}_K{a}{c} [N/m]" for b in range(self.bearing_stiffness.shape[1])
                           for a in "yz" for c in "yz"])
             for s, f, k in zip(self.speeds, self.frequencies, self.bearing_stiffness):
-                w.writerow([f"{s:.10g}", f"{s / _RPM:.6g}"] + [f"{v:.8g}" for v in f]
+                w.writerow([f"{s:.10g}", f"{s / RPM:.6g}"] + [f"{v:.8g}" for v in f]
                            + [f"{v:.8g}" for v in k.ravel()])
         return path
 
@@ -215,7 +215,7 @@ def campbell_diagram(raw: dict[str, Any], model: str, speeds: Sequence[float],
                     def fun(s, m=m, k=k):
                         return at(float(s))[0].frequencies[m] - k * s / (2.0 * math.pi)
                     try:
-                        s_c = brentq(fun, a, b, xtol=1e-3 * _RPM, rtol=1e-10)
+                        s_c = brentq(fun, a, b, xtol=1e-3 * RPM, rtol=1e-10)
                     except ValueError:
                         s_c = s_lin
                 else:
@@ -241,7 +241,7 @@ def plot_campbell(results: Sequence[CampbellResult], path: str | Path,
     smax = max(float(r.speeds[-1]) for r in results)
     for r in results:
         color, ls = styles.get(r.model, ("k", "-"))
-        rpm = r.speeds / _RPM
+        rpm = r.speeds / RPM
         for m in range(r.frequencies.shape[1]):
             tors = np.all(r.kinds[:, m] == "torsion")
             ax.plot(rpm, r.frequencies[:, m], color=color, ls=":" if tors else ls, lw=1.2,
@@ -250,7 +250,7 @@ def plot_campbell(results: Sequence[CampbellResult], path: str | Path,
         shown: list[Crossing] = []
         for c in sorted(r.crossings, key=lambda c: c.speed):
             ax.plot(c.rpm, c.frequency, "o", color=color, ms=5, mfc="none")
-            if any(abs(c.rpm - o.rpm) < 0.02 * smax / _RPM for o in shown):
+            if any(abs(c.rpm - o.rpm) < 0.02 * smax / RPM for o in shown):
                 continue                        # a near-degenerate pair: label once
             shown.append(c)
             ax.annotate(f"{c.rpm:.0f}", (c.rpm, c.frequency), textcoords="offset points",
@@ -258,10 +258,10 @@ def plot_campbell(results: Sequence[CampbellResult], path: str | Path,
     orders = sorted({o for r in results for o in r.orders})
     s = np.array([0.0, smax])
     for k in orders:
-        ax.plot(s / _RPM, k * s / (2 * np.pi), "k--", lw=0.8)
+        ax.plot(s / RPM, k * s / (2 * np.pi), "k--", lw=0.8)
         xk = min(smax, 0.97 * fmax * 2 * np.pi / k)
-        ax.text(xk / _RPM, k * xk / (2 * np.pi), f"{k:g}x", fontsize=9, ha="right", va="bottom")
-    ax.set_xlim(0, smax / _RPM)
+        ax.text(xk / RPM, k * xk / (2 * np.pi), f"{k:g}x", fontsize=9, ha="right", va="bottom")
+    ax.set_xlim(0, smax / RPM)
     ax.set_ylim(0, 1.05 * fmax)
     ax.set_xlabel("shaft speed [rpm]")
     ax.set_ylabel("natural frequency [Hz]")

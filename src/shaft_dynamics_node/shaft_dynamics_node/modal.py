@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
+from tribo_bearing_node.units import RPM
 
 from .beam_element import DOF_PHI, DOF_Y, DOF_Z, N_NODE_DOF
 
@@ -114,7 +115,7 @@ class ModalResult:
             ax.set_ylabel(f"{self.frequencies[i]:.0f} Hz")
             ax.legend(loc="upper right", fontsize=7)
         axes[-1, 0].set_xlabel("x [mm]")
-        fig.suptitle(f"Mode shapes at {self.speed * 60 / (2 * np.pi):.0f} rpm")
+        fig.suptitle(f"Mode shapes at {self.speed / RPM:.0f} rpm")
         fig.tight_layout()
         path = Path(path)
         fig.savefig(path, dpi=120)

@@ -31,6 +31,7 @@ from .bearing import BearingModel
 from .contact import PF_EXPONENT
 from .interface import BearingKinematicsSample, RollerStatesSample
 from .kernel_layout import P_LN_KFLAT
+from .units import RPM
 
 #: Per-roller table columns: (header, unit label, RollerStatesSample field, scale).
 TABLE_COLUMNS = (
@@ -129,7 +130,7 @@ class QuasiStaticResult:
 
     def summary(self) -> str:
         """Operating point, displacement, stiffness and convergence as text."""
-        rpm = self.speed * 60.0 / (2.0 * math.pi)
+        rpm = self.speed / RPM
         k = self.stiffness
         status = "converged" if self.converged else "NOT converged"
         film = "converged" if self.film_converged else "NOT converged"
@@ -192,7 +193,7 @@ class QuasiStaticResult:
         ax.set_theta_direction(-1)          # towards +y clockwise on screen
         width = 2.0 * math.pi / max(r.angle.shape[0], 1) * 0.6
         ax.bar(r.angle, r.contact_force, width=width)
-        rpm = self.speed * 60.0 / (2.0 * math.pi)
+        rpm = self.speed / RPM
         ax.set_title(f"roller load Q [N], {self.model}, {rpm:.0f} rpm")
         if path is not None:
             fig.savefig(path, dpi=120, bbox_inches="tight")

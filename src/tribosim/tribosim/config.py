@@ -7,7 +7,6 @@ Errors name the field (as a dotted path), the value and what was expected.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -15,6 +14,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from tribo_bearing_node._validation import format_validation_error
+from tribo_bearing_node.units import RPM  # noqa: F401 - the CLI and the sweep take it from here
 
 #: The preset of the study, shipped with the repository.
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "paper.yaml"
@@ -23,7 +23,6 @@ DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "paper.yaml"
 SECTIONS = ("bearing", "solids", "lubricant", "film_solver", "shaft", "gear", "motor",
             "simulation", "integrator")
 
-RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
 
 
 class SimulationParameters(BaseModel):

@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-_RPM = 2.0 * math.pi / 60.0
+from .config import RPM
+
 
 #: (attribute, CSV unit) of the tracked roller's fields.
 ROLLER_FIELDS = (("angle", "rad"), ("contact_force", "N"), ("film_thickness", "m"),
@@ -268,7 +269,7 @@ class CoSimResult:
         md = self.metadata
         out: dict[str, Any] = {
             "model": md.get("model"), "speed_rad_s": self.speed,
-            "speed_rpm": self.speed / _RPM, "steps": int(md.get("n_steps", self.step[-1])),
+            "speed_rpm": self.speed / RPM, "steps": int(md.get("n_steps", self.step[-1])),
             "time_step_s": md.get("time_step"), "duration_s": float(self.time[-1]),
             "steady_window_s": [float(self.time[w][0]), float(self.time[-1])],
             "wall_time_s": md.get("wall_time"),
@@ -389,7 +390,7 @@ class CoSimResult:
         ax[3, 0].set_xlabel("time [ms]")
         ax[3, 1].set_xlabel("time [ms]")
         md = self.metadata
-        fig.suptitle(f"{md.get('model', '')} model, {self.speed / _RPM:.0f} rpm, "
+        fig.suptitle(f"{md.get('model', '')} model, {self.speed / RPM:.0f} rpm, "
                      f"h = {1e6 * float(md.get('time_step', np.nan)):.2f} us")
         fig.tight_layout()
         path = Path(path)

@@ -13,10 +13,11 @@ comments state (a unit test checks the two agree). Column headers are
 from __future__ import annotations
 
 import fnmatch
-import math
 import re
 from types import SimpleNamespace
 from typing import Any, Iterable
+
+from tribo_bearing_node.units import RPM
 
 #: Units of the interface fields, as stated in the .msg comments (SI).
 UNITS: dict[str, str] = {
@@ -58,7 +59,7 @@ MATRIX_FIELDS = {"tribo_interfaces/BearingForces.stiffness": ("yy", "yz", "zy", 
                  "tribo_interfaces/BearingForces.damping": ("yy", "yz", "zy", "zz")}
 
 #: Display conversions at the edge (plots, CLI): SI unit -> (label, factor).
-DISPLAY_UNITS = {"m": ("um", 1e6), "rad/s": ("rpm", 60.0 / (2.0 * math.pi)), "m/s": ("mm/s", 1e3)}
+DISPLAY_UNITS = {"m": ("um", 1e6), "rad/s": ("rpm", 1.0 / RPM), "m/s": ("mm/s", 1e3)}
 
 
 def type_key(msg: Any) -> str:
