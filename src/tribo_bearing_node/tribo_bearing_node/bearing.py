@@ -271,6 +271,15 @@ def _state_matrix(kin: BearingKinematicsSample) -> np.ndarray:
     return state
 
 
+def _one_state(y, z, ydot, zdot, speed, angle) -> tuple[float, ...]:
+    """One bearing state (m, m, m/s, m/s, rad/s, rad) as validated floats for the kernels.
+
+    Goes through :func:`_as_state_arrays`, so a bad value is named as in ``compute``.
+    """
+    vals = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, ydot, zdot, speed, angle)]
+    return tuple(float(a[0]) for a in _as_state_arrays(BearingKinematicsSample(0, 0.0, *vals)))
+
+
 def _as_state_arrays(kin: BearingKinematicsSample) -> list[np.ndarray]:
     """Validated float64 arrays of the kinematics (ValueError names field and value)."""
     arrays = []
@@ -344,25 +353,17 @@ class BearingModel:
     def evaluate(self, y: float, z: float, ydot: float = 0.0, zdot: float = 0.0,
                  speed: float = 0.0, angle: float = 0.0) -> np.ndarray:
         """Kernel output (14 floats, ``OUT_FIELDS``) of one bearing state (validated)."""
-        vals = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, ydot, zdot,
-                                                                   speed, angle)]
-        kin = BearingKinematicsSample(0, 0.0, *vals)
-        y_, z_, yd, zd, w, th = (a[0] for a in _as_state_arrays(kin))
         out = np.empty(OUT_LENGTH)
-        evaluate_bearing(y_, z_, yd, zd, w, th, self.kernel_params, self.kernel_crown,
-                         self.kernel_slice_x, out)
+        evaluate_bearing(*_one_state(y, z, ydot, zdot, speed, angle), self.kernel_params,
+                         self.kernel_crown, self.kernel_slice_x, out)
         return out
 
     def rollers_table(self, y: float, z: float, ydot: float = 0.0, zdot: float = 0.0,
                       speed: float = 0.0, angle: float = 0.0) -> np.ndarray:
         """Per-roller table (Z, 11) of one state, columns ``ROLLER_COLUMNS`` (SI)."""
-        vals = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, ydot, zdot,
-                                                                   speed, angle)]
-        kin = BearingKinematicsSample(0, 0.0, *vals)
-        y_, z_, yd, zd, w, th = (a[0] for a in _as_state_arrays(kin))
         tab = np.empty((self.roller_count, len(ROLLER_COLUMNS)))
-        evaluate_rollers(y_, z_, yd, zd, w, th, self.kernel_params, self.kernel_crown,
-                         self.kernel_slice_x, tab)
+        evaluate_rollers(*_one_state(y, z, ydot, zdot, speed, angle), self.kernel_params,
+                         self.kernel_crown, self.kernel_slice_x, tab)
         return tab
 
     # ---------------------------------------------------------- provider API
