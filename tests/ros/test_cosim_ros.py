@@ -103,21 +103,28 @@ def test_bag_holds_every_step_and_exchange(ros_run):
     _, _, bag_dir = ros_run
     steps = collections.defaultdict(list)
     events = collections.Counter()
+    with_rollers = []       # steps whose response carries the per-roller states
     types = {}
     for schema, channel, message in _raw_messages(_mcap(bag_dir)):
         assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
         types[channel.topic] = schema.name
         msg = deserialize_message(message.data, get_message(schema.name))   # rclpy decodes all
-        if channel.topic in ("/bearing_kinematics", "/excitation_state", "/roller_states"):
+        if channel.topic in ("/bearing_kinematics", "/excitation_state"):
             steps[channel.topic].append(msg.step)
         elif channel.topic.endswith("/_service_event"):
             body = msg.request[0].kinematics if msg.request else msg.response[0].forces
             events[(body.step, msg.info.event_type)] += 1
+            if msg.response and len(body.rollers):
+                assert [len(r.contact_force) for r in body.rollers] == [17, 17], body.step
+                with_rollers.append(body.step)
     # step 0 is the initial state's evaluation, then one exchange per step
     every = list(range(N_STEPS + 1))
     assert sorted(steps["/bearing_kinematics"]) == every
     assert sorted(steps["/excitation_state"]) == every
-    assert sorted(steps["/roller_states"]) == list(range(DECIMATION, N_STEPS + 1, DECIMATION))
+    # the per-roller states travel once, in the responses every roller_decimation steps;
+    # /roller_states only with --roller-topic (test_run_lifetime.py)
+    assert sorted(with_rollers) == list(range(DECIMATION, N_STEPS + 1, DECIMATION))
+    assert "/roller_states" not in types
     from service_msgs.msg import ServiceEventInfo
     for step in every:
         assert events[(step, ServiceEventInfo.REQUEST_RECEIVED)] == 1, step

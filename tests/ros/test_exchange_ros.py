@@ -70,19 +70,26 @@ def test_bag_holds_the_exchanges_and_k(exchange_run):
     meta = CoSimResult.from_npz(run_dir / "result.npz").metadata
     steps = collections.defaultdict(list)
     events = collections.Counter()
+    with_rollers = []       # exchanges whose response carries the per-roller states
     for schema, channel, message in _raw_messages(_mcap(bag_dir)):
         msg = deserialize_message(message.data, get_message(schema.name))
+        assert channel.topic != "/roller_states"   # only with --roller-topic
         if channel.topic in ("/bearing_kinematics", "/excitation_state"):
             steps[channel.topic].append(msg.step)
         elif channel.topic.endswith("/_service_event"):
             body = msg.request[0].kinematics if msg.request else msg.response[0].forces
             events[(body.step, msg.info.event_type)] += 1
+            if msg.response and len(body.rollers):
+                with_rollers.append(body.step)
     kin = sorted(steps["/bearing_kinematics"])
     # the initial evaluation plus one per exchange; without early exchanges every K-th
     assert len(kin) == 1 + int(meta["exchanges"])
     if int(meta["early_exchanges"]) == 0:
         assert kin == list(range(0, N_STEPS + 1, every))
     assert sorted(steps["/excitation_state"]) == list(range(0, N_STEPS + 1, every))
+    # roller states with the exchanges at least roller_decimation steps apart
+    if int(meta["early_exchanges"]) == 0:
+        assert sorted(with_rollers) == list(range(DECIMATION, N_STEPS + 1, DECIMATION))
     for step in kin:
         assert events[(step, ServiceEventInfo.REQUEST_RECEIVED)] == 1, step
         assert events[(step, ServiceEventInfo.RESPONSE_SENT)] == 1, step

@@ -72,8 +72,11 @@ def test_recorder_records_every_step_of_a_run(tmp_path, start_process, python_pe
     config = tmp_path / "run.yaml"
     config.write_text("simulation:\n  speed: 1000.0   # rad/s\n  time_step: 5.0e-6   # s\n")
     bag_dir = tmp_path / "bags" / "run1"
+    # /roller_states as the launcher adds it for a run with --roller-topic
     rec = start_process([str(BIN / "recorder"), "--bag", str(bag_dir), "--config", str(config),
-                         "--meta", "speed_rpm=9549", "--ros-args", "-p", "use_sim_time:=true"])
+                         "--meta", "speed_rpm=9549", "--optional-topic",
+                         "/roller_states:tribo_interfaces/msg/RollerStatesStamped",
+                         "--ros-args", "-p", "use_sim_time:=true"])
     run = python_peer("run_peer.py", "--steps", str(steps), "--roller-every", str(every))
     rec.wait_ready(RECORDER_STATUS, timeout=60)
     run.wait_for(f"DONE {steps}", timeout=60)

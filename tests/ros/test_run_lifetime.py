@@ -127,17 +127,32 @@ def _bag_summary(bag_dir: Path):
 
 
 def test_cold_numba_cache_run_with_roller_states(tmp_path):
-    """Every process compiles from nothing; the first roller-state request is step 10."""
+    """Every process compiles from nothing; the first roller-state request is step 10;
+    with --roller-topic the master republishes each response's roller states as they
+    came (the bag has them twice: /roller_states equals the response events')."""
+    from tribosim.bag import Bag, service_exchanges
+
     cache = tmp_path / "numba_cache"
     cache.mkdir()
-    p = _start(["--duration", "0.0002", "--name", "cold", "--out", "out"], tmp_path,
-               env={"NUMBA_CACHE_DIR": str(cache)})
+    p = _start(["--duration", "0.0002", "--name", "cold", "--out", "out", "--roller-topic"],
+               tmp_path, env={"NUMBA_CACHE_DIR": str(cache)})
     out = _finish(p, timeout=400)
     assert p.returncode == 0, out
     assert any(cache.rglob("*.nbi")), "the run did not compile into the empty cache"
-    s = _bag_summary(tmp_path / "bags" / "cold")
+    bag = Bag(tmp_path / "bags" / "cold")
+    s = bag.summary()
     assert s.topics["/roller_states"].count == 40 // 10, out   # roller_decimation 10
     assert s.outcome == {"status": "completed", "text": "completed 40 of 40 steps"}
+    responses = {c.response.forces.step: c.response.forces.rollers
+                 for c in service_exchanges(bag, "/compute_bearing_forces/_service_event")
+                 if len(c.response.forces.rollers)}
+    published = {m.message.step: m.message.bearings for m in bag.messages(["/roller_states"])}
+    assert sorted(published) == sorted(responses) == [10, 20, 30, 40]
+    for step, bearings in published.items():
+        for got, ref in zip(bearings, responses[step], strict=True):
+            assert got.bearing_index == ref.bearing_index
+            for field in ("angle", "contact_force", "film_thickness", "lambda_ratio"):
+                assert list(getattr(got, field)) == list(getattr(ref, field)), (step, field)
 
 
 def test_two_runs_in_one_domain_equal_their_solo_runs(tmp_path):

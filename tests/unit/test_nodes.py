@@ -195,6 +195,11 @@ def test_launch_file_without_a_bag_has_no_recorder(monkeypatch):
     assert nodes[1]["parameters"][-1] == {"expected_subscribers": 1}
     assert nodes[2]["parameters"][-1]["wait_for_recorder"] is False
     assert nodes[2]["parameters"][-1]["wait_for_nodes"] == "bearing_service,excitation"
+    assert nodes[2]["parameters"][-1]["roller_states_topic"] is False
+    nodes = _launch(monkeypatch, roller_topic="true", bag="bags/r")
+    assert nodes[3]["parameters"][-1]["roller_states_topic"] is True
+    assert nodes[0]["arguments"][-2:] == ["--optional-topic",
+                                          "/roller_states:tribo_interfaces/msg/RollerStatesStamped"]
     nodes = _launch(monkeypatch, nodes="master")     # servers elsewhere: nothing to wait for
     assert "wait_for_nodes" not in nodes[0]["parameters"][-1]
 

@@ -32,6 +32,7 @@ ARGUMENTS = (
     ("timeout", "2.0", "master: peer silence time-out, s"),
     ("startup_timeout", "300.0", "master: start-up time-out, s"),
     ("result_file", "", "master: where to write result.npz ('' = none)"),
+    ("roller_topic", "false", "master: also publish /roller_states (true | false)"),
 )
 
 
@@ -45,7 +46,8 @@ def node_actions(context):
                       startup_timeout=float(arg["startup_timeout"]),
                       result_file=arg["result_file"], bag=arg["bag"],
                       config_file=arg["config"], namespace=arg["namespace"],
-                      local_servers=local_servers(roles))
+                      local_servers=local_servers(roles),
+                      roller_topic=arg["roller_topic"].lower() in ("true", "1", "yes"))
     ns = arg["namespace"]
     # the run's absolute names follow its namespace, as tribosim run remaps them
     remappings = [(name, ns + name) for name in ABSOLUTE_NAMES] if ns else []

@@ -40,6 +40,10 @@ class RunSettings:
     local_servers : str
         Node names of the servers started beside the master (comma-separated): the
         master waits for their ready status (``wait_for_nodes``); '' for none.
+    roller_topic : bool
+        Whether the master also publishes the per-roller states on ``/roller_states``
+        (``roller_states_topic``; default False: they are recorded once, in the bearing
+        service's response events, docs/design/ros_protocol.md 14.13).
     """
 
     model: str = "lubricated"
@@ -51,6 +55,7 @@ class RunSettings:
     config_file: str = ""
     namespace: str = ""
     local_servers: str = ""
+    roller_topic: bool = False
 
 
 @dataclass(frozen=True)
@@ -79,8 +84,11 @@ def _recorder(run: RunSettings) -> dict:
 
 
 def _recorder_args(run: RunSettings) -> list:
+    from tribosim.ros.recorder_node import ROLLER_STATES_TOPIC
+
     config = ["--config", run.config_file] if run.config_file else []
-    return ["--bag", run.bag, *config, "--meta", f"namespace={run.namespace}"]
+    rollers = ["--optional-topic", ":".join(ROLLER_STATES_TOPIC)] if run.roller_topic else []
+    return ["--bag", run.bag, *config, "--meta", f"namespace={run.namespace}", *rollers]
 
 
 def _bearing(run: RunSettings) -> dict:
@@ -95,7 +103,8 @@ def _master(run: RunSettings) -> dict:
     own = {"wait_for_nodes": run.local_servers} if run.local_servers else {}
     return {"model": run.model, "timeout": float(run.timeout),
             "wait_for_recorder": bool(run.record), "result_file": str(run.result_file),
-            "startup_timeout": float(run.startup_timeout), **own}
+            "startup_timeout": float(run.startup_timeout),
+            "roller_states_topic": bool(run.roller_topic), **own}
 
 
 def local_servers(roles) -> str:

@@ -174,7 +174,8 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             startup_timeout: float = 300.0, out_dir: Path = OUT_DIR,
             bags_dir: Path = BAGS_DIR, namespace: Optional[str] = None,
             nodes: Optional[Sequence[str]] = None,
-            after_master: Optional[Callable[[Path], None]] = None) -> RosRunResult:
+            after_master: Optional[Callable[[Path], None]] = None,
+            roller_topic: bool = False) -> RosRunResult:
     """Run the ROS co-simulation of ``config`` and wait for it (see module doc).
 
     ``after_master(result_file)`` (optional) runs in a thread as soon as the master has
@@ -186,6 +187,9 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     :mod:`tribosim.nodes`); the others are expected from elsewhere (another host, same
     ROS_DOMAIN_ID, discovery range SUBNET), in the run's ``namespace``. Without the
     master here, the run ends when the remote master states the run's outcome.
+
+    ``roller_topic``: the master also publishes ``/roller_states`` (the per-roller
+    states are in the bag's response events either way; ros_protocol.md 14.13).
     """
     local = parse_nodes(",".join(nodes) if nodes is not None else None, record)
     name = run_name or default_run_name(config)
@@ -200,7 +204,8 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     settings = RunSettings(model=config.simulation.model, record=record, timeout=timeout,
                            startup_timeout=startup_timeout, result_file=str(result_file),
                            bag=str(bag_dir or ""), config_file=str(config_file),
-                           namespace=namespace, local_servers=local_servers(local))
+                           namespace=namespace, local_servers=local_servers(local),
+                           roller_topic=roller_topic)
     ros_args = ["--ros-args", "--params-file", str(params_file), "-p", "use_sim_time:=true",
                 *namespace_args(namespace)]
     t0 = time.monotonic()

@@ -27,7 +27,10 @@ from tribo_interfaces.msg import BearingKinematics, ExcitationState, RollerState
 from tribo_interfaces.srv import ComputeBearingForces  # noqa: E402
 
 from tribosim.bag import BagWriter  # noqa: E402
-from tribosim.ros.recorder_node import DEFAULT_TOPICS  # noqa: E402
+from tribosim.ros.recorder_node import DEFAULT_TOPICS, ROLLER_STATES_TOPIC  # noqa: E402
+
+#: every topic a run can have (/roller_states only with --roller-topic)
+RUN_TOPICS = [*DEFAULT_TOPICS, ROLLER_STATES_TOPIC]
 
 
 def rosbags_typestore(reader):
@@ -94,7 +97,7 @@ def test_rosbags_reads_every_channel_with_the_values_written(tmp_path):
 
     bag_dir = tmp_path / "run"
     w = BagWriter(bag_dir)
-    for topic, type_name in DEFAULT_TOPICS:
+    for topic, type_name in RUN_TOPICS:
         w.add_topic(topic, type_name)
     steps = range(5)
     for k in steps:
@@ -104,12 +107,12 @@ def test_rosbags_reads_every_channel_with_the_values_written(tmp_path):
     w.close()
 
     with Reader(bag_dir) as reader:
-        assert {c.topic for c in reader.connections} == {t for t, _ in DEFAULT_TOPICS}
+        assert {c.topic for c in reader.connections} == {t for t, _ in RUN_TOPICS}
         store = rosbags_typestore(reader)
         decoded: dict[str, list] = {}
         for conn, _t, raw in reader.messages():
             decoded.setdefault(conn.topic, []).append(store.deserialize_cdr(raw, conn.msgtype))
-    assert {t: len(v) for t, v in decoded.items()} == {t: len(steps) for t, _ in DEFAULT_TOPICS}
+    assert {t: len(v) for t, v in decoded.items()} == {t: len(steps) for t, _ in RUN_TOPICS}
     for k, ev in zip(steps, decoded["/compute_bearing_forces/_service_event"]):
         assert ev.info.event_type == 1 and ev.info.sequence_number == k
         assert ev.request[0].kinematics.step == k and ev.request[0].want_rollers == (k % 2 == 0)

@@ -5,8 +5,13 @@ scheme, with one bearing service call per exchange (every step at K = 1, every
 ``simulation.exchange_every`` = K steps otherwise; docs/design/communication_step.md),
 publishes ``/clock`` every ``clock_decimation`` steps (default every 10 exchanges, K = 1:
 10 steps; and after the last step; the other nodes run with ``use_sim_time``; the
-messages carry their own exact times), ``bearing_kinematics`` every exchange and
-``roller_states`` with the exchanges at least ``simulation.roller_decimation`` steps apart.
+messages carry their own exact times) and ``bearing_kinematics`` every exchange.
+The per-roller states travel once: in the bearing's response to the exchanges at least
+``simulation.roller_decimation`` steps apart (the bag keeps them in the service's
+response events). With the parameter ``roller_states_topic`` (default false;
+``tribosim run --roller-topic``) the master also publishes them on ``roller_states``
+(at K = 10 that publish cost the master about 150 us of its ~870 us per exchange:
+docs/design/ros_protocol.md 14.13).
 
 Lockstep protocol (K = 1), per step n:
   1. take the excitation of the step from ``excitation_state`` by step index
@@ -135,7 +140,11 @@ class ShaftDynamicsMaster(Node):
         service = str(self._param("service_name", "compute_bearing_forces"))
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", CLOCK_QOS)
         self.kin_pub = self.create_publisher(BearingKinematics, "bearing_kinematics", STEP_QOS)
-        self.roller_pub = self.create_publisher(RollerStatesStamped, "roller_states", STEP_QOS)
+        # the per-roller states are in the bearing's response (and its recorded event):
+        # republished only on request (ros_protocol.md 14.13)
+        self.roller_topic = bool(self._param("roller_states_topic", False))
+        self.roller_pub = (self.create_publisher(RollerStatesStamped, "roller_states", STEP_QOS)
+                           if self.roller_topic else None)
         self.client = self.create_client(ComputeBearingForces, service)
         self.recorder_ready = False
         self.create_subscription(String, "/recorder/status", self._on_recorder_status,
@@ -210,15 +219,18 @@ class ShaftDynamicsMaster(Node):
         if n_servers > 1:
             raise ForeignEndpoint(f"{n_servers} servers on {self.client.srv_name} (expected "
                                   f"1, this run's bearing_service)")
-        for topic, owner in ((self.resolve_topic_name("excitation_state"), "the excitation node"),
-                             (self.clock_pub.topic_name, "this master"),
-                             (self.kin_pub.topic_name, "this master"),
-                             (self.roller_pub.topic_name, "this master")):
+        rollers = ((self.roller_pub.topic_name, 1, "this master") if self.roller_topic else
+                   (self.resolve_topic_name("roller_states"), 0,
+                    "none: this master's roller_states_topic is off"))
+        for topic, expected, owner in (
+                (self.resolve_topic_name("excitation_state"), 1, "the excitation node"),
+                (self.clock_pub.topic_name, 1, "this master"),
+                (self.kin_pub.topic_name, 1, "this master"), rollers):
             infos = self.get_publishers_info_by_topic(topic)
-            if len(infos) > 1:
+            if len(infos) > expected:
                 names = self._publisher_names(topic, infos)
                 raise ForeignEndpoint(f"{len(infos)} publishers on {topic} ({', '.join(names)});"
-                                      f" expected 1, {owner}")
+                                      f" expected {expected}, {owner}")
 
     def _publisher_names(self, topic: str, infos, settle: float = 2.0) -> list[str]:
         """Full node names of ``topic``'s publishers, waiting up to ``settle`` s for names.
@@ -248,8 +260,10 @@ class ShaftDynamicsMaster(Node):
             # this client: starting without it, the first response was lost (measured).
             (f"{2 + n_rec} /clock subscribers", lambda: self.clock_pub.get_subscription_count() >= 2 + n_rec),
             (f"{n_rec} kinematics subscribers", lambda: self.kin_pub.get_subscription_count() >= n_rec),
-            (f"{n_rec} roller-state subscribers", lambda: self.roller_pub.get_subscription_count() >= n_rec),
         ]
+        if self.roller_topic:
+            conditions.append((f"{n_rec} roller-state subscribers",
+                               lambda: self.roller_pub.get_subscription_count() >= n_rec))
         if self.wait_for_recorder:
             conditions.append(("the recorder's ready status", lambda: self.recorder_ready))
         deadline = time.monotonic() + self.startup_timeout
@@ -272,7 +286,8 @@ class ShaftDynamicsMaster(Node):
     def flush(self) -> None:
         """Wait until every subscriber acknowledged what was published (reliable QoS)."""
         for pub in (self.kin_pub, self.roller_pub, self.clock_pub):
-            pub.wait_for_all_acked(Duration(seconds=5.0))
+            if pub is not None:
+                pub.wait_for_all_acked(Duration(seconds=5.0))
 
     # -- communication step ----------------------------------------------------------
     def clock_due(self, driver, step: int, last_clock: int) -> bool:
@@ -342,7 +357,7 @@ class ShaftDynamicsMaster(Node):
             if self.clock_due(driver, n, clock_at[0]) or n == last:
                 self.publish_clock(t)
                 clock_at[0] = n
-            if forces is not None and forces.rollers:
+            if self.roller_topic and forces is not None and forces.rollers:
                 self.roller_pub.publish(self.roller_message(driver, n, bearings.last_response))
 
         t0, cpu0 = time.monotonic(), time.process_time()

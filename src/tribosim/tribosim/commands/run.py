@@ -49,6 +49,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="ros: record into bags/NAME/ (default: the run name)")
     parser.add_argument("--no-record", action="store_true",
                         help="ros: do not record a bag")
+    parser.add_argument("--roller-topic", action="store_true",
+                        help="ros: the master also publishes /roller_states (the per-roller "
+                             "states are in the bag's service events either way)")
     parser.add_argument("--timeout", type=float, default=2.0, metavar="S",
                         help="ros: peer silence timeout, s (default 2)")
     parser.add_argument("--startup-timeout", type=float, default=300.0, metavar="S",
@@ -176,7 +179,8 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
     result = run_ros(cfg, run_name=args.name or args.bag, record=record,
                      timeout=args.timeout, out_dir=Path(args.out),
                      startup_timeout=args.startup_timeout, namespace=args.namespace,
-                     nodes=parse_nodes(args.nodes, record), after_master=write_files)
+                     nodes=parse_nodes(args.nodes, record), after_master=write_files,
+                     roller_topic=args.roller_topic)
     if result.returncode != 0:
         if written:         # the master succeeded but another node failed at the end
             _remove_results(result.run_dir)

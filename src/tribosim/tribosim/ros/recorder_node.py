@@ -65,14 +65,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-#: (topic, type) recorded by default: every topic of a ROS run.
+#: (topic, type) recorded by default, and waited for: every topic of a ROS run.
 DEFAULT_TOPICS: list[tuple[str, str]] = [
     ("/clock", "rosgraph_msgs/msg/Clock"),
     ("/excitation_state", "tribo_interfaces/msg/ExcitationState"),
     ("/bearing_kinematics", "tribo_interfaces/msg/BearingKinematics"),
-    ("/roller_states", "tribo_interfaces/msg/RollerStatesStamped"),
     ("/compute_bearing_forces/_service_event", "tribo_interfaces/srv/ComputeBearingForces_Event"),
 ]
+#: The master's ``/roller_states``, published only with ``tribosim run --roller-topic``
+#: (the per-roller states are in the service's response events anyway;
+#: docs/design/ros_protocol.md 14.13): the launcher then adds it (``--optional-topic``).
+ROLLER_STATES_TOPIC: tuple[str, str] = ("/roller_states", "tribo_interfaces/msg/RollerStatesStamped")
 #: ROS node name of the recorder (as in :data:`tribosim.nodes.NODES`).
 NODE_NAME = "recorder"
 #: Its latched ``~/status`` in the root namespace (``status_topic("", NODE_NAME)``).
