@@ -235,7 +235,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
 
     master = None
     follow_up = None
-    rc, message = 0, ""
+    rc, message, cause = 0, "", ""
     previous = signal.signal(signal.SIGTERM, _raise_stopped)
     try:
         if "recorder" in local:
@@ -250,20 +250,22 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             print(remote_instructions(missing, namespace, config_file, record, timeout,
                                       startup_timeout), flush=True)
         if master is not None:
-            rc, message = _supervise(master, procs, first_step)
+            rc, message, cause = _supervise(master, procs, first_step)
             if rc == 0 and after_master is not None and result_file.is_file():
                 follow_up = _Background(after_master, result_file)
         else:
             from .ros.remote import follow_remote_master
 
             rc, message = follow_remote_master(namespace, procs, timeout, startup_timeout)
+            cause = message.splitlines()[0] if message else ""
     except (KeyboardInterrupt, RunStopped) as exc:
         signum = exc.signum if isinstance(exc, RunStopped) else signal.SIGINT
         rc = 128 + int(signum)
         message = f"stopped by {signal.Signals(signum).name}; every node was stopped"
+        cause = message
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)   # finish the shutdown first
-        codes = _stop_all(procs, master, _RecorderStop(watch, namespace, bag_dir, rc, message))
+        codes = _stop_all(procs, master, _RecorderStop(watch, namespace, bag_dir, rc, cause))
         watch.close()
         signal.signal(signal.SIGTERM, previous)
         if follow_up is not None:
@@ -330,10 +332,10 @@ class _RecorderStop:
     CLOSE_TIMEOUT = 8.0   # s; drain (0.3 s quiet, at most 5 s) and close
 
     def __init__(self, watch, namespace: str, bag_dir: Optional[Path], rc: int,
-                 message: str) -> None:
+                 cause: str) -> None:
+        """``cause``: the run's cause of failure in one line (:func:`_supervise`)."""
         self.watch, self.namespace, self.bag_dir = watch, namespace, bag_dir
-        first = (message.split("; its last lines")[0].splitlines() or [""])[0].strip()
-        self.cause = (first or f"the run ended with exit code {rc}") if rc else ""
+        self.cause = (cause.strip() or f"the run ended with exit code {rc}") if rc else ""
 
     def before_sigint(self, recorder: NodeProcess) -> None:
         from tribo_common.ros.status import STOPPING, status_topic
@@ -351,8 +353,12 @@ class _RecorderStop:
 
 
 def _supervise(master: NodeProcess, procs: list[NodeProcess],
-               first_step: list) -> tuple[int, str]:
-    """Wait for the master; stop at once when any node exits first. (rc, message)."""
+               first_step: list) -> tuple[int, str, str]:
+    """Wait for the master; stop at once when any node exits first.
+
+    Returns (rc, message, cause): the message for the user (with the node's last
+    lines) and the cause in one line (for the bag's outcome, :class:`_RecorderStop`).
+    """
     while True:
         code = master.wait(0.1)
         if code is not None:
@@ -360,16 +366,18 @@ def _supervise(master: NodeProcess, procs: list[NodeProcess],
         for p in procs:
             if p is not master and p.returncode is not None:
                 phase = "during start-up" if first_step[0] is None else "during the run"
-                return EXIT_NODE_EXITED, (f"{exit_text(p.name, p.returncode)} {phase}; its "
-                                          f"last lines:\n{p.tail(10)}")
+                cause = f"{exit_text(p.name, p.returncode)} {phase}"
+                return EXIT_NODE_EXITED, f"{cause}; its last lines:\n{p.tail(10)}", cause
     if code == 0:
-        return 0, ""
+        return 0, "", ""
     if code < 0:
         last = "\n".join(x for x in master.tail(6).splitlines() if x != "STEP0")
-        return 128 - code, (f"{exit_text('shaft_dynamics (the master)', code)} after "
-                            f"start-up; the run ended early; its last lines:\n{last}")
+        cause = (f"{exit_text('shaft_dynamics (the master)', code)} after start-up; the run "
+                 f"ended early")
+        return 128 - code, f"{cause}; its last lines:\n{last}", cause
     errors = [line for line in master.tail(30).splitlines() if "ERROR" in line]
-    return code, (errors[-1] if errors else master.tail(5))
+    message = errors[-1] if errors else master.tail(5)
+    return code, message, (message.splitlines() or [""])[0]
 
 
 def _stop_all(procs: list[NodeProcess], master: Optional[NodeProcess],

@@ -78,6 +78,10 @@ EXIT_INTERNAL = 1       # an exception of the master itself
 #: can take seconds, so the check at start-up alone can miss it); and once at the end.
 FOREIGN_CHECK_STEPS = 2000
 
+#: ROS node name of the run's recorder (tribosim.nodes); its latched status is
+#: ``recorder/status`` in the run's namespace, the launcher's ``/recorder/status`` remapped.
+RECORDER_NODE = "recorder"
+
 #: What rmw reports as the node of an endpoint whose node information is not yet known.
 UNKNOWN_NODE_NAME = "_NODE_NAME_UNKNOWN_"
 
@@ -146,14 +150,14 @@ class ShaftDynamicsMaster(Node):
         self.roller_pub = (self.create_publisher(RollerStatesStamped, "roller_states", STEP_QOS)
                            if self.roller_topic else None)
         self.client = self.create_client(ComputeBearingForces, service)
-        self.recorder_ready = False
-        self.create_subscription(String, "/recorder/status", self._on_recorder_status,
-                                 STATUS_QOS)
         # the run's servers started beside this master (the launcher names them): their
         # latched ready status is waited for, so a stray node on the run's names cannot
-        # stand in for one that is still starting (it is then refused: two publishers)
+        # stand in for one that is still starting (it is then refused: two publishers);
+        # the recorder's too when recording (waited for last, once every writer matched)
         names = str(self._param("wait_for_nodes", "") or "")
         self.peers_ready = {n.strip(): False for n in names.split(",") if n.strip()}
+        if self.wait_for_recorder:
+            self.peers_ready[RECORDER_NODE] = False
         for name in self.peers_ready:
             self.create_subscription(String, f"{name}/status", self._on_peer_status(name),
                                      STATUS_QOS)
@@ -164,9 +168,6 @@ class ShaftDynamicsMaster(Node):
         if not self.has_parameter(name):
             self.declare_parameter(name, default)
         return self.get_parameter(name).value
-
-    def _on_recorder_status(self, msg: String) -> None:
-        self.recorder_ready = msg.data == "ready"
 
     def _on_peer_status(self, name: str):
         def on_status(msg: String) -> None:
@@ -251,7 +252,7 @@ class ShaftDynamicsMaster(Node):
         """Block until every endpoint of the run has matched (no sleep-and-hope)."""
         n_rec = 1 if self.wait_for_recorder else 0
         conditions = [(f"{name}'s ready status", lambda n=name: self.peers_ready[n])
-                      for name in self.peers_ready]
+                      for name in self.peers_ready if name != RECORDER_NODE]
         conditions += [
             ("the bearing service " + self.client.srv_name, self.client.service_is_ready),
             ("an excitation publisher", lambda: excitation.subscription.get_publisher_count() >= 1),
@@ -265,7 +266,8 @@ class ShaftDynamicsMaster(Node):
             conditions.append((f"{n_rec} roller-state subscribers",
                                lambda: self.roller_pub.get_subscription_count() >= n_rec))
         if self.wait_for_recorder:
-            conditions.append(("the recorder's ready status", lambda: self.recorder_ready))
+            conditions.append(("the recorder's ready status",
+                               lambda: self.peers_ready[RECORDER_NODE]))
         deadline = time.monotonic() + self.startup_timeout
         for what, cond in conditions:
             ok = spin_until(executor, lambda c=cond: c() or self.peer_failure,
