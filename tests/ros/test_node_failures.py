@@ -6,7 +6,9 @@
   speed beyond the model's bound is answered as bad input;
 - the nodes started separately as a ROS user does (``tribosim params`` then one
   command per node, no launcher) give the in-process result; each node prints its
-  usage for --help; a node started with no arguments runs on the preset.
+  usage for --help; a node started with no arguments runs on the preset;
+- at K = 10 an excitation node with another configuration, or one that stops
+  publishing, stops the master with a message naming the cause.
 """
 from __future__ import annotations
 
@@ -161,3 +163,50 @@ def test_nodes_started_by_hand_equal_the_in_process_run(start_process, tmp_path)
             assert np.allclose(g, r, rtol=1e-9, atol=0.0, equal_nan=True), name
         else:
             assert np.array_equal(g, r), name
+
+
+def _by_hand(start_process, tmp_path, duration: str, excitation_args: list[str]):
+    """bearing, excitation (with ``excitation_args``) and master started by hand on the
+    preset at K = 10 for ``duration`` s; returns the master's process once it ended."""
+    import subprocess
+
+    params = tmp_path / "params.yaml"
+    tribosim = str(Path(sys.executable).parent / "tribosim")
+    subprocess.run([tribosim, "params", "--duration", duration, "--out", str(params)],
+                   check=True, timeout=60)
+    assert "exchange_every: 10" in params.read_text()      # the preset's K
+    ns = f"/by_hand_{tmp_path.name[-12:].replace('-', '_')}"
+    ros = ["--ros-args", "--params-file", str(params), "-r", f"__ns:={ns}"]
+    start_process([executable("bearing_service"), *ros])
+    start_process([executable("excitation"), *ros, *excitation_args])
+    master = start_process([executable("shaft_dynamics"), *ros])
+    master.proc.wait(timeout=300)
+    return master
+
+
+def test_an_excitation_node_with_another_configuration_stops_the_run(start_process, tmp_path):
+    """K = 10: the master evaluates the excitation itself and checks the node's sample of
+    every K-th step: a node with another ripple amplitude stops the run at step 10 (the
+    ripple's period is 40 steps here: step 0 agrees), naming the fields that differ,
+    with the peer-error exit code."""
+    from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_ERROR
+
+    master = _by_hand(start_process, tmp_path, "0.002", ["-p", "motor.ripple.amplitude:=0.06"])
+    err = "\n".join(master.stderr_lines[-20:])
+    assert master.proc.returncode == EXIT_PEER_ERROR, err
+    assert "excitation node's step 10 differs from the master's model in" in err, err
+    assert "motor_torque (" in err and "different excitation configurations" in err, err
+    assert "shaft_speed" not in err, err          # only the fields that differ are named
+
+
+def test_an_excitation_node_that_stops_publishing_is_reported_silent(start_process, tmp_path):
+    """K = 10: a node whose run ends after 40 steps (shorter duration) leaves the master
+    without its sample of step 50: after the time-out (2 s) the master stops, naming
+    the node, the step and the topic, with the peer-time-out exit code."""
+    from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_TIMEOUT
+
+    master = _by_hand(start_process, tmp_path, "0.001", ["-p", "simulation.duration:=0.0002"])
+    err = "\n".join(master.stderr_lines[-20:])
+    assert master.proc.returncode == EXIT_PEER_TIMEOUT, err
+    assert "excitation node went silent: no ExcitationState for step 50 on /by_hand_" in err, err
+    assert "/excitation_state within 2.0 s" in err, err

@@ -318,6 +318,14 @@ class ExchangeState:
             message=last.message, rollers=None)
 
 
+#: Fields of an excitation sample compared between the node and the master's model
+#: (every physical field: a different ripple shows in the motor torque even at a step
+#: where the pinion forces happen to agree; the time is checked by the remote).
+CHECKED_FIELDS = ("shaft_speed", "shaft_angle", "motor_torque_mean", "motor_torque",
+                  "mesh_force_tangential", "mesh_force_radial", "force_y", "force_z",
+                  "torque_x")
+
+
 class CommunicationStepExcitation:
     """Excitation at every structural step from a local model, checked against a
     remote provider at the communication steps.
@@ -355,13 +363,14 @@ class CommunicationStepExcitation:
 
     def _check(self, step: int, time: float, mine) -> None:
         theirs = self.remote.sample(step, time)
-        fields = ("force_y", "force_z", "torque_x")
-        if any(getattr(mine, f) != getattr(theirs, f) for f in fields):
+        differ = [f for f in CHECKED_FIELDS if getattr(mine, f) != getattr(theirs, f)]
+        if differ:
             raise self.mismatch_error(
-                f"excitation node's step {step} (force_y, force_z, torque_x) = "
-                f"{tuple(getattr(theirs, f) for f in fields)} N/N/N m differs from the "
-                f"master's model {tuple(getattr(mine, f) for f in fields)}: the nodes "
-                f"have different excitation configurations")
+                f"excitation node's step {step} differs from the master's model in "
+                + ", ".join(f"{f} ({getattr(theirs, f)!r} vs {getattr(mine, f)!r})"
+                            for f in differ)
+                + " (node vs master; rad/s, rad, N m, N): the nodes have different "
+                  "excitation configurations")
 
     def evaluate(self, time, step=None):
         """The local model's vectorised excitation (what the master steps with between

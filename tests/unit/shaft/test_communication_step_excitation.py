@@ -61,8 +61,25 @@ def test_evaluate_is_the_local_model_bit_for_bit(model):
 def test_a_different_node_excitation_stops_the_run_naming_the_step(model):
     exc = CommunicationStepExcitation(Remote(model, offset=1.0), model, 5, KeyError)
     exc.verify_steps(1, 5, lambda k: k * H)       # no multiple of 5: nothing asked
-    with pytest.raises(KeyError, match="step 5 "):
+    with pytest.raises(KeyError, match=r"step 5 differs from the master's model in "
+                                       r"force_y \(") as err:
         exc.verify_steps(1, 6, lambda k: k * H)
+    assert "force_z" not in str(err.value)        # only the fields that differ are named
+
+
+def test_every_physical_field_is_compared(model):
+    """A node whose motor torque alone differs (the pinion forces equal) is refused."""
+
+    class TorqueOff(Remote):
+        def sample(self, step, time):
+            s = super().sample(step, time)
+            return dataclasses.replace(s, motor_torque=s.motor_torque * (1 + 1e-15) + 1e-12)
+
+    exc = CommunicationStepExcitation(TorqueOff(model), model, 5, KeyError)
+    with pytest.raises(KeyError, match=r"step 5 differs from the master's model in "
+                                       r"motor_torque \(") as err:
+        exc.sample(5, 5 * H)
+    assert "force_y" not in str(err.value)
 
 
 def test_roller_states_from_the_response_serialise_as_the_driver_builds_them():
