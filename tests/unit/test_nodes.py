@@ -231,21 +231,3 @@ def test_the_run_dds_profile_sets_heartbeats_and_announcements_50_ms_apart():
     # a profiles file of the user's own (Fast DDS 2.x or 3.x variable) is left alone
     assert dds_environment({"FASTRTPS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"}) == {}
     assert dds_environment({"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"}) == {}
-
-
-def test_work_after_the_master_is_joined_and_its_error_raised():
-    """run_ros's after_master runs beside the tear-down; its exception is not lost."""
-    import pytest
-
-    from tribosim.ros_run import _Background
-
-    done = []
-    _Background(done.append, 1).join()
-    assert done == [1]
-
-    def fail(_path):
-        raise OSError(28, "No space left on device", "out/run/timeseries.csv")
-
-    bg = _Background(fail, "out/run/result.npz")
-    with pytest.raises(OSError, match="No space left"):
-        bg.join()

@@ -1,5 +1,7 @@
-"""The forked side process that writes a run's CSVs beside its figure
-(``tribosim.side_process``, ``tribosim.commands.run._write_results``)."""
+"""The side process that writes a run's CSVs beside its figure (forked,
+``tribosim.commands.run._write_results``) and the side thread that writes a ROS run's
+result files beside the nodes' tear-down (``tribosim.ros_run.run_ros``'s
+``after_master``): ``tribosim.side_process``."""
 from __future__ import annotations
 
 import errno
@@ -91,3 +93,30 @@ def test_a_csv_that_cannot_be_written_removes_every_file_of_the_call(tmp_path):
     # everything the call created is gone; the folder in the way was there before
     assert [f for f in RESULT_FILES if (run_dir / f).exists()] == ["timeseries_rollers.csv"]
     assert (run_dir / "timeseries_rollers.csv").is_dir()
+
+
+def test_thread_mode_runs_in_this_process_and_hands_objects_back():
+    """run_ros's after_master runs beside the tear-down, in the launcher's memory."""
+    out = []
+    side = SideProcess(lambda: out.append(os.getpid()), mode="thread")
+    side.join()
+    assert out == [os.getpid()]
+
+
+def test_thread_mode_raises_the_exception_itself():
+    """The same object, not a copy: an OSError keeps its errno and file name."""
+    error = OSError(28, "No space left on device", "out/run/timeseries.csv")
+
+    def fail():
+        raise error
+
+    side = SideProcess(fail, mode="thread")
+    with pytest.raises(OSError) as info:
+        side.join()
+    assert info.value is error and info.value.filename == "out/run/timeseries.csv"
+    side.join()                   # joined: nothing more to raise
+
+
+def test_an_unknown_mode_is_refused_naming_it():
+    with pytest.raises(ValueError, match="mode = 'process': expected 'fork' or 'thread'"):
+        SideProcess(lambda: None, mode="process")

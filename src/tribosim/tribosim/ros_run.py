@@ -39,6 +39,7 @@ from .config import RPM, Config
 from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
                     parameter_args, parse_nodes, run_roles)
 from .processes import NodeProcess, executable
+from .side_process import SideProcess
 
 #: Where runs land, relative to the current directory.
 BAGS_DIR = Path("bags")
@@ -252,7 +253,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
         if master is not None:
             rc, message, cause = _supervise(master, procs, first_step)
             if rc == 0 and after_master is not None and result_file.is_file():
-                follow_up = _Background(after_master, result_file)
+                follow_up = SideProcess(lambda: after_master(result_file), mode="thread")
         else:
             from .ros.remote import follow_remote_master
 
@@ -275,29 +276,6 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
         rc, message = 1, f"{exit_text('recorder', codes['recorder'])}: " + procs[0].tail(5)
     startup = (first_step[0] - t0) if first_step[0] else float("nan")
     return RosRunResult(rc, run_dir, bag_dir, result_file, startup, wall, message)
-
-
-class _Background:
-    """``fn(*args)`` in a thread; :meth:`join` waits and re-raises its exception."""
-
-    def __init__(self, fn, *args) -> None:
-        import threading
-
-        self.error: Optional[BaseException] = None
-
-        def body() -> None:
-            try:
-                fn(*args)
-            except BaseException as exc:  # noqa: BLE001 - re-raised by join()
-                self.error = exc
-
-        self.thread = threading.Thread(target=body, name="after-master", daemon=True)
-        self.thread.start()
-
-    def join(self) -> None:
-        self.thread.join()
-        if self.error is not None:
-            raise self.error
 
 
 def _watch_first_step(namespace: str, first_step: list):

@@ -1,4 +1,5 @@
-"""CPU-bound Python beside the caller's, on another core: a function run in a forked child.
+"""Work beside the caller's: a function run in a forked child (CPU-bound Python, on
+another core) or in a thread (work that must hand objects back), joined the same way.
 
 A run's result files are pure Python work that holds the GIL (the CSV text: 40,000 x 70
 values formatted; the figure: matplotlib's drawing), so two threads take as long as
@@ -7,6 +8,11 @@ result arrays are not copied or pickled) and its own interpreter, so the CSV and
 figure are written at the same time on a 2-core machine (docs/design/communication_step.md
 16.8). Where ``os.fork`` does not exist, the function runs in the caller at
 :meth:`SideProcess.join`.
+
+``mode="thread"`` runs ``fn`` in a daemon thread instead, for work whose effects the
+caller needs in its own memory (the launcher writes a run's result files beside the
+nodes' tear-down and keeps the result object); its exception is raised again by
+``join`` as it is.
 
 The child only runs ``fn`` and leaves with ``os._exit`` (no atexit handlers, no
 finalisers: the parent's ROS participants, threads and open files are not touched);
@@ -21,18 +27,30 @@ from typing import Callable, Optional
 
 
 class SideProcess:
-    """``fn()`` in a forked child; :meth:`join` waits and re-raises its exception.
+    """``fn()`` in a forked child (``mode="fork"``, the default) or a thread
+    (``mode="thread"``); :meth:`join` waits and re-raises its exception.
 
     >>> SideProcess(lambda: None).join()
     >>> SideProcess(lambda: open("/nonexistent/dir/f", "w")).join()
     Traceback (most recent call last):
     ...
     FileNotFoundError: [Errno 2] No such file or directory: '/nonexistent/dir/f'
+    >>> SideProcess(lambda: int("x"), mode="thread").join()
+    Traceback (most recent call last):
+    ...
+    ValueError: invalid literal for int() with base 10: 'x'
     """
 
-    def __init__(self, fn: Callable[[], object]) -> None:
+    def __init__(self, fn: Callable[[], object], mode: str = "fork") -> None:
+        if mode not in ("fork", "thread"):
+            raise ValueError(f"mode = {mode!r}: expected 'fork' or 'thread'")
         self.fn: Optional[Callable[[], object]] = fn
         self.pid = 0
+        self._thread = None
+        self._error: Optional[BaseException] = None
+        if mode == "thread":
+            self._start_thread(fn)
+            return
         if not hasattr(os, "fork"):
             return              # joined in the caller
         read, write = os.pipe()
@@ -52,8 +70,29 @@ class SideProcess:
         os.close(write)
         self.pid, self._read, self.fn = pid, read, None
 
+    def _start_thread(self, fn: Callable[[], object]) -> None:
+        import threading
+
+        def body() -> None:
+            try:
+                fn()
+            except BaseException as exc:  # noqa: BLE001 - re-raised by join()
+                self._error = exc
+
+        self.fn = None
+        self._thread = threading.Thread(target=body, name="side-thread", daemon=True)
+        self._thread.start()
+
     def join(self) -> None:
-        """Wait for the child (or run ``fn`` here, without fork); raise its exception."""
+        """Wait for the child or thread (or run ``fn`` here, without fork); raise its
+        exception."""
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+            if self._error is not None:
+                error, self._error = self._error, None
+                raise error
+            return
         if self.fn is not None:
             fn, self.fn = self.fn, None
             fn()
