@@ -231,3 +231,24 @@ def test_the_run_dds_profile_sets_heartbeats_and_announcements_50_ms_apart():
     # a profiles file of the user's own (Fast DDS 2.x or 3.x variable) is left alone
     assert dds_environment({"FASTRTPS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"}) == {}
     assert dds_environment({"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"}) == {}
+
+
+def test_startup_time_prefers_the_masters_own_step0_time(tmp_path):
+    """The launcher's start-up figure: the master's step-0 time from its result file
+    (same host, s since the epoch) even when the status watch saw it (later, or never:
+    a short-lived master can be missed by discovery); the watch's time otherwise."""
+    import math
+
+    import numpy as np
+
+    from shaft_dynamics_node.history_file import save_history
+    from tribosim.ros_run import startup_time
+
+    with_step0 = save_history(tmp_path / "a.npz", {"step": np.arange(2)},
+                              {"master_step0_unix_s": 1_000_002.25})
+    without = save_history(tmp_path / "b.npz", {"step": np.arange(2)}, {"speed": 1.0})
+    assert startup_time(None, 50.0, 1_000_000.0, with_step0) == 2.25
+    assert startup_time(53.5, 50.0, 1_000_000.0, with_step0) == 2.25
+    assert startup_time(53.5, 50.0, 1_000_000.0, without) == 3.5
+    assert startup_time(53.5, 50.0, 1_000_000.0, tmp_path / "missing.npz") == 3.5
+    assert math.isnan(startup_time(None, 50.0, 1_000_000.0, without))

@@ -209,7 +209,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
                            roller_topic=roller_topic)
     ros_args = ["--ros-args", "--params-file", str(params_file), "-p", "use_sim_time:=true",
                 *namespace_args(namespace)]
-    t0 = time.monotonic()
+    t0, t0_unix = time.monotonic(), time.time()
     first_step = [None]
     procs: list[NodeProcess] = []
 
@@ -274,8 +274,34 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     wall = time.monotonic() - t0
     if rc == 0 and record and codes.get("recorder") not in (0, None):
         rc, message = 1, f"{exit_text('recorder', codes['recorder'])}: " + procs[0].tail(5)
-    startup = (first_step[0] - t0) if first_step[0] else float("nan")
+    startup = startup_time(first_step[0], t0, t0_unix,
+                           result_file if master is not None else None)
     return RosRunResult(rc, run_dir, bag_dir, result_file, startup, wall, message)
+
+
+def startup_time(watched: Optional[float], t0: float, t0_unix: float,
+                 result_file: Optional[Path]) -> float:
+    """Launcher start to the master's step 0, s.
+
+    From the master's own clock when it ran on this host (``master_step0_unix_s`` in its
+    result file, against the launcher's start ``t0_unix``, both s since the epoch), else
+    from the status watch (``watched``, monotonic s, against ``t0``); NaN when neither is
+    known. The watch alone missed the master of short runs: its participant was not
+    discovered during the master's life of about 3 s in 2 of 6 runs of 0.005 s
+    simulated (measured), so the master's own time comes first.
+
+    >>> startup_time(12.5, 10.0, 1e9, None)
+    2.5
+    >>> import math; math.isnan(startup_time(None, 10.0, 1e9, None))
+    True
+    """
+    if result_file is not None and Path(result_file).is_file():
+        from shaft_dynamics_node.history_file import read_history
+
+        step0 = read_history(result_file)[1].get("master_step0_unix_s")
+        if step0 is not None:
+            return float(step0) - t0_unix
+    return (watched - t0) if watched is not None else float("nan")
 
 
 def _watch_first_step(namespace: str, first_step: list):
