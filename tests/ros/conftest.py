@@ -122,9 +122,13 @@ def start_process():
         started.append(p)
         return p
 
+    def stop_all() -> None:
+        for p in reversed(started):
+            p.stop()
+
+    _start.stop_all = stop_all      # ros_node stops them before its participant goes
     yield _start
-    for p in reversed(started):
-        p.stop()
+    stop_all()
 
 
 @pytest.fixture
@@ -145,8 +149,17 @@ def python_peer(start_process):
 
 
 @pytest.fixture
-def ros_node():
-    """An rclpy context and node in the test process, torn down afterwards."""
+def ros_node(start_process):
+    """An rclpy context and node in the test process, torn down afterwards.
+
+    Teardown stops the test's processes first and waits (at most 5 s) until their
+    nodes have left this node's graph, then destroys the node (and with it the
+    context's participant). Destroying a Fast DDS 2.14 participant while a discovery
+    callback of a departing peer is in flight can deadlock: seen once in CI, the test
+    process spun forever (GIL held, so no timeout fired) in rmw_destroy_node ->
+    DomainParticipant::set_listener against a receive thread's onReaderDiscovery
+    waiting for the participant's mutex (eProsima/Fast-DDS#6513 describes the spin).
+    """
     import rclpy
     from rclpy.context import Context
 
@@ -158,6 +171,12 @@ def ros_node():
     executor.add_node(node)
     node.executor_for_test = executor
     yield node
+    start_process.stop_all()
+    own = (node.get_name(), node.get_namespace())
+    deadline = time.monotonic() + 5.0
+    while (any(n != own for n in node.get_node_names_and_namespaces())
+           and time.monotonic() < deadline):
+        executor.spin_once(timeout_sec=0.05)
     executor.shutdown()
     node.destroy_node()
     rclpy.shutdown(context=context)
