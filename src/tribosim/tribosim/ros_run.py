@@ -296,9 +296,9 @@ def startup_time(watched: Optional[float], t0: float, t0_unix: float,
     True
     """
     if result_file is not None and Path(result_file).is_file():
-        from shaft_dynamics_node.history_file import read_history
+        from shaft_dynamics_node.history_file import read_metadata
 
-        step0 = read_history(result_file)[1].get("master_step0_unix_s")
+        step0 = read_metadata(result_file).get("master_step0_unix_s")
         if step0 is not None:
             return float(step0) - t0_unix
     return (watched - t0) if watched is not None else float("nan")
