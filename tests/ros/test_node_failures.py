@@ -139,35 +139,12 @@ def test_node_without_arguments_runs_on_the_preset(start_process):
                for line in proc.stderr_lines), proc.stderr_lines
 
 
-def test_nodes_started_by_hand_equal_the_in_process_run(start_process, tmp_path):
-    """The README's recipe: tribosim params, then one command per node (no launcher)."""
-    import subprocess
-
-    params = tmp_path / "params.yaml"
-    tribosim = str(Path(sys.executable).parent / "tribosim")
-    subprocess.run([tribosim, "params", "--duration", "0.0005", "--out", str(params)],
-                   check=True, timeout=60)
-    ros = ["--ros-args", "--params-file", str(params), "-r", "__ns:=/by_hand"]
-    result = tmp_path / "result.npz"
-    start_process([executable("bearing_service"), *ros])
-    start_process([executable("excitation"), *ros])
-    master = start_process([executable("shaft_dynamics"), *ros, "-p", f"result_file:={result}"])
-    assert master.proc.wait(timeout=300) == 0, "\n".join(master.stderr_lines[-20:])
-    cfg = load_config()
-    cfg = Config({**cfg.raw, "simulation": {**cfg.raw["simulation"], "duration": 0.0005}}, cfg.path)
-    ref = CoSimulation(cfg).run(0.0005, path="provider").columns()
-    got = CoSimResult.from_npz(result).columns()
-    for name, r in ref.items():
-        r, g = np.asarray(r), np.asarray(got[name])
-        if np.issubdtype(r.dtype, np.floating):
-            assert np.allclose(g, r, rtol=1e-9, atol=0.0, equal_nan=True), name
-        else:
-            assert np.array_equal(g, r), name
-
-
-def _by_hand(start_process, tmp_path, duration: str, excitation_args: list[str]):
-    """bearing, excitation (with ``excitation_args``) and master started by hand on the
-    preset at K = 10 for ``duration`` s; returns the master's process once it ended."""
+def _by_hand(start_process, tmp_path, duration: str, excitation_args: list[str] = (),
+             master_args: list[str] = ()):
+    """The README's recipe: ``tribosim params`` on the preset (K = 10) for ``duration``
+    s, then bearing, excitation (with ``excitation_args``) and master (with
+    ``master_args``) started by hand in a namespace of the test's own; returns the
+    master's process once it ended."""
     import subprocess
 
     params = tmp_path / "params.yaml"
@@ -179,9 +156,27 @@ def _by_hand(start_process, tmp_path, duration: str, excitation_args: list[str])
     ros = ["--ros-args", "--params-file", str(params), "-r", f"__ns:={ns}"]
     start_process([executable("bearing_service"), *ros])
     start_process([executable("excitation"), *ros, *excitation_args])
-    master = start_process([executable("shaft_dynamics"), *ros])
+    master = start_process([executable("shaft_dynamics"), *ros, *master_args])
     master.proc.wait(timeout=300)
     return master
+
+
+def test_nodes_started_by_hand_equal_the_in_process_run(start_process, tmp_path):
+    """The README's recipe: tribosim params, then one command per node (no launcher)."""
+    result = tmp_path / "result.npz"
+    master = _by_hand(start_process, tmp_path, "0.0005",
+                      master_args=["-p", f"result_file:={result}"])
+    assert master.proc.returncode == 0, "\n".join(master.stderr_lines[-20:])
+    cfg = load_config()
+    cfg = Config({**cfg.raw, "simulation": {**cfg.raw["simulation"], "duration": 0.0005}}, cfg.path)
+    ref = CoSimulation(cfg).run(0.0005, path="provider").columns()
+    got = CoSimResult.from_npz(result).columns()
+    for name, r in ref.items():
+        r, g = np.asarray(r), np.asarray(got[name])
+        if np.issubdtype(r.dtype, np.floating):
+            assert np.allclose(g, r, rtol=1e-9, atol=0.0, equal_nan=True), name
+        else:
+            assert np.array_equal(g, r), name
 
 
 def test_an_excitation_node_with_another_configuration_stops_the_run(start_process, tmp_path):
