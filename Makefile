@@ -19,7 +19,7 @@ export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
 all: setup
 
-setup: $(STAMPS)/interfaces $(STAMPS)/packages
+setup: $(STAMPS)/interfaces $(STAMPS)/packages $(STAMPS)/bytecode
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -51,6 +51,15 @@ $(STAMPS)/interfaces: $(STAMPS)/cmake-fix $(MSG_SRC)
 # The five ament_python packages, editable, with their console scripts in $(VENV)/bin.
 $(STAMPS)/packages: $(STAMPS)/deps $(PKG_META)
 	$(PIP) install -q --no-deps --no-build-isolation $(foreach p,$(PKGS),-e src/$(p))
+	@touch $@
+
+# Bytecode of the project's own modules, refreshed when one changes. Where the
+# environment sets PYTHONDONTWRITEBYTECODE (these machines do), Python never writes it
+# for the editable packages, and every node of a run compiled them again at start-up
+# (0.2 s of CPU per process, measured: docs/design/communication_step.md 16.8).
+PY_SRC := $(shell find src -name '*.py' -not -path '*/__pycache__/*')
+$(STAMPS)/bytecode: $(PY_SRC) | $(STAMPS)/packages
+	$(PY) -m compileall -q src > /dev/null
 	@touch $@
 
 # The ROS 2 co-simulation at the preset point (12,500 rpm, lubricated, 0.2 s: about
