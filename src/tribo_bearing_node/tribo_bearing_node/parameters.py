@@ -18,7 +18,6 @@ from pydantic import (BaseModel, ConfigDict, Field, ValidationError, ValidationI
                       field_validator, model_validator)
 
 from tribo_common.validation import format_validation_error
-from .film import equivalent_radius, reduced_modulus
 
 _FROZEN = ConfigDict(extra="forbid", frozen=True)
 _FIELD_MSG = re.compile(r"^[A-Za-z_][\w.]* = ")
@@ -269,11 +268,15 @@ class BearingParameters(BaseModel):
     @property
     def equivalent_radius(self) -> float:
         """R_x = R r/(R + r), m."""
+        from .film import equivalent_radius     # numba: not for validating a config
+
         return equivalent_radius(self.bearing.pitch_diameter, self.bearing.roller_diameter)
 
     @property
     def reduced_modulus(self) -> float:
         """E' = 2/((1-nu^2)/E + (1-nu^2)/E), Pa."""
+        from .film import reduced_modulus       # numba: not for validating a config
+
         s = self.solids
         return reduced_modulus(s.elastic_modulus, s.poisson_ratio,
                                s.elastic_modulus, s.poisson_ratio)
