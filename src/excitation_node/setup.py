@@ -21,7 +21,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'excitation = excitation_node.ros.excitation:main',
+            'excitation = excitation_node.ros.excitation:console_main',
         ],
     },
 )

@@ -21,7 +21,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'shaft_dynamics = shaft_dynamics_node.ros.shaft_dynamics:main',
+            'shaft_dynamics = shaft_dynamics_node.ros.shaft_dynamics:console_main',
         ],
     },
 )

@@ -21,7 +21,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'bearing_service = tribo_bearing_node.ros.bearing_service:main',
+            'bearing_service = tribo_bearing_node.ros.bearing_service:console_main',
         ],
     },
 )

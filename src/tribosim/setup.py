@@ -23,8 +23,8 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'tribosim = tribosim.cli:main',
-            'recorder = tribosim.ros.recorder_node:main',
+            'tribosim = tribosim.cli:console_main',
+            'recorder = tribosim.ros.recorder_node:console_main',
         ],
     },
 )

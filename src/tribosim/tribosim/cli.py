@@ -83,5 +83,28 @@ def _silence_stdout() -> None:
         pass
 
 
+#: Set by a command whose process has nothing left to finalise when it returns (the ROS
+#: launcher: its nodes stopped, its files written and closed, its ROS context shut
+#: down); the console script then leaves at once (tribo_common.fast_exit: Python's
+#: finalisation took 0.47 s of ``make run`` after the last line, measured).
+_FAST_EXIT = [False]
+
+
+def request_fast_exit() -> None:
+    """Ask the console script to leave without the interpreter's finalisation."""
+    _FAST_EXIT[0] = True
+
+
+def console_main() -> None:
+    """The ``tribosim`` console script: :func:`main`, then its exit code (at once when
+    the command asked for it, :func:`request_fast_exit`)."""
+    code = main()
+    if _FAST_EXIT[0]:
+        from tribo_common.fast_exit import exit_now
+
+        exit_now(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console_main()

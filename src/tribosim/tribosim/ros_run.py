@@ -39,7 +39,7 @@ from .config import RPM, Config
 from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
                     parameter_args, parse_nodes, run_roles)
 from .processes import NodeProcess, executable
-from .side_process import SideProcess
+from .side_process import SideProcess, join_quietly
 
 #: Where runs land, relative to the current directory.
 BAGS_DIR = Path("bags")
@@ -52,6 +52,11 @@ EXIT_NODE_EXITED = 6
 ABSOLUTE_NAMES = ("/clock", "/recorder/status", "/recorder/stop", "/excitation_state",
                   "/bearing_kinematics", "/roller_states", "/run_outcome",
                   "/compute_bearing_forces/_service_event")
+#: The local master's stdout lines the launcher acts on (ros_protocol.md 14.3): step 0
+#: taken (the start-up mark when the status watch was later), and the result file
+#: complete (the launcher writes the result files from it while the master shuts down).
+STEP0_LINE = "STEP0"
+RESULTS_LINE = "RESULTS"
 #: Lines of a node's output forwarded to the terminal during a run.
 _FORWARD = ("ERROR", "error", "FATAL", "Traceback", "WARN")
 
@@ -176,13 +181,16 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             bags_dir: Path = BAGS_DIR, namespace: Optional[str] = None,
             nodes: Optional[Sequence[str]] = None,
             after_master: Optional[Callable[[Path], None]] = None,
-            roller_topic: bool = False) -> RosRunResult:
+            roller_topic: bool = False,
+            while_running: Optional[Callable[[], None]] = None) -> RosRunResult:
     """Run the ROS co-simulation of ``config`` and wait for it (see module doc).
 
     ``after_master(result_file)`` (optional) runs in a thread as soon as the master has
-    exited with success and written ``result_file``, while the other nodes shut down
-    (their tear-down is mostly waiting: about 1 s of a run here); it is joined before
-    this function returns, and an exception it raised is raised here.
+    written ``result_file``: from the local master's ``RESULTS`` line, else at its exit
+    with success; so while the master and then the other nodes shut down (about 1.5 s
+    of a run here). It is joined before this function returns; an exception it raised
+    is raised here when the run succeeded (a failed run reports its own failure, and
+    the caller removes what ``after_master`` wrote).
 
     ``nodes``: the roles to start here (default all of the run, see
     :mod:`tribosim.nodes`); the others are expected from elsewhere (another host, same
@@ -191,6 +199,12 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
 
     ``roller_topic``: the master also publishes ``/roller_states`` (the per-roller
     states are in the bag's response events either way; ros_protocol.md 14.13).
+
+    ``while_running()`` (optional) runs in a thread from the master's first step, when
+    the launcher only waits, and is joined before ``after_master`` (e.g. import what
+    the result files need: matplotlib's import was 0.5-0.7 s of the run's tail after
+    the master, docs/design/communication_step.md 16.8). It must not raise: it only
+    prepares; the work it prepares reports its own errors.
     """
     local = parse_nodes(",".join(nodes) if nodes is not None else None, record)
     name = run_name or default_run_name(config)
@@ -217,15 +231,17 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     # (the status watch) and, inherited, the nodes, unless the user chose a profiles file
     os.environ.update(dds_environment())
 
-    # step 0 is taken when the master's latched ~/status says "running" (over ROS,
-    # not from its stdout): the start-up time and the phase of a failure come from it
-    watch = _watch_first_step(namespace, first_step)
+    watch = None                # made once the nodes are started
+    results_ready = [False]     # the local master said its result file is complete
 
     def on_line(node: str, line: str) -> None:
         note_step0_line(node, line, first_step)
+        is_master = node == NODES["master"].node_name
+        if is_master and line == RESULTS_LINE:
+            results_ready[0] = True
         if quiet:
             return
-        if node == "shaft_dynamics" and not line.startswith("STEP0"):
+        if is_master and line not in (STEP0_LINE, RESULTS_LINE):
             print(f"[{node}] {line}", flush=True)
         elif any(k in line for k in _FORWARD):
             print(f"[{node}] {line}", file=sys.stderr, flush=True)
@@ -236,7 +252,18 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
         return p
 
     master = None
-    follow_up = None
+    preparing: list = [None]     # the thread of while_running, once started
+    follow_up: list = [None]     # the thread of after_master, once started
+
+    def start_preparing() -> None:
+        if while_running is not None and preparing[0] is None:
+            preparing[0] = SideProcess(while_running, mode="thread")
+
+    def start_follow_up() -> None:
+        if follow_up[0] is None and after_master is not None and result_file.is_file():
+            join_quietly(preparing[0])
+            follow_up[0] = SideProcess(lambda: after_master(result_file), mode="thread")
+
     rc, message, cause = 0, "", ""
     previous = signal.signal(signal.SIGTERM, _raise_stopped)
     try:
@@ -246,15 +273,26 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             spec = NODES[role]
             start(spec.node_name, [executable(spec.executable), *argument_text(spec, settings),
                                    *ros_args, *parameter_args(spec, settings)])
+        # step 0 is taken when the master's latched ~/status says "running" (or at its
+        # STEP0 line): the start-up time and the phase of a failure come from it. The
+        # watch is made after the nodes are started (its rclpy start, 0.15 s, then runs
+        # beside theirs); the status is latched, so it cannot come too late for it.
+        watch = _watch_first_step(namespace, first_step)
         master = next((p for p in procs if p.name == NODES["master"].node_name), None)
         missing = [r for r in run_roles(record) if r not in local]
         if missing and not quiet:
             print(remote_instructions(missing, namespace, config_file, record, timeout,
                                       startup_timeout), flush=True)
         if master is not None:
-            rc, message, cause = _supervise(master, procs, first_step)
-            if rc == 0 and after_master is not None and result_file.is_file():
-                follow_up = SideProcess(lambda: after_master(result_file), mode="thread")
+            # the result files are written from the master's RESULTS line on, while it
+            # shuts down (0.4-0.6 s here); if it then exits with an error, the caller
+            # removes them (the run failed)
+            rc, message, cause = _supervise(
+                master, procs, first_step,
+                hooks=[(lambda: first_step[0] is not None, start_preparing),
+                       (lambda: results_ready[0], start_follow_up)])
+            if rc == 0:
+                start_follow_up()
         else:
             from .ros.remote import follow_remote_master
 
@@ -268,10 +306,13 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)   # finish the shutdown first
         codes = _stop_all(procs, master, _RecorderStop(watch, namespace, bag_dir, rc, cause))
-        watch.close()
+        if watch is not None:
+            watch.close()
+        join_quietly(preparing[0])
         signal.signal(signal.SIGTERM, previous)
-        if follow_up is not None:
-            follow_up.join()        # raises what after_master raised
+        if rc == 0 and follow_up[0] is not None:
+            follow_up[0].join()        # raises what after_master raised
+        join_quietly(follow_up[0])     # a failed run: its failure is the error to report
     wall = time.monotonic() - t0
     if rc == 0 and record and codes.get("recorder") not in (0, None):
         rc, message = 1, f"{exit_text('recorder', codes['recorder'])}: " + procs[0].tail(5)
@@ -298,7 +339,7 @@ def note_step0_line(node: str, line: str, first_step: list,
     >>> note_step0_line("shaft_dynamics", "STEP0", mark, now=lambda: 99.0); mark
     [12.5]
     """
-    if node == NODES["master"].node_name and line == "STEP0" and first_step[0] is None:
+    if node == NODES["master"].node_name and line == STEP0_LINE and first_step[0] is None:
         first_step[0] = now()
 
 
@@ -342,8 +383,8 @@ class _RecorderStop:
     def before_sigint(self, recorder: NodeProcess) -> None:
         from tribo_common.ros.status import STOPPING, status_topic
 
-        if not self.cause or self.bag_dir is None:
-            return
+        if not self.cause or self.bag_dir is None or self.watch is None:
+            return      # (no watch: the run stopped before its nodes were all started)
         topic = status_topic(self.namespace, NODES["recorder"].node_name)
         alive = lambda: recorder.returncode is None  # noqa: E731
         if not self.watch.wait(topic, self.OPEN_TIMEOUT, alive, state="*"):
@@ -354,17 +395,24 @@ class _RecorderStop:
             recorder.wait(self.CLOSE_TIMEOUT)
 
 
-def _supervise(master: NodeProcess, procs: list[NodeProcess],
-               first_step: list) -> tuple[int, str, str]:
+def _supervise(master: NodeProcess, procs: list[NodeProcess], first_step: list,
+               hooks: Sequence[tuple[Callable[[], bool], Callable[[], None]]] = ()
+               ) -> tuple[int, str, str]:
     """Wait for the master; stop at once when any node exits first.
+    Each ``(condition, action)`` of ``hooks``: ``action()`` once, within 0.1 s of
+    ``condition()`` becoming true while the master runs.
 
     Returns (rc, message, cause): the message for the user (with the node's last
     lines) and the cause in one line (for the bag's outcome, :class:`_RecorderStop`).
     """
+    pending = list(hooks)
     while True:
         code = master.wait(0.1)
         if code is not None:
             break
+        for hook in [h for h in pending if h[0]()]:
+            pending.remove(hook)
+            hook[1]()
         for p in procs:
             if p is not master and p.returncode is not None:
                 phase = "during start-up" if first_step[0] is None else "during the run"
@@ -373,7 +421,8 @@ def _supervise(master: NodeProcess, procs: list[NodeProcess],
     if code == 0:
         return 0, "", ""
     if code < 0:
-        last = "\n".join(x for x in master.tail(6).splitlines() if x != "STEP0")
+        last = "\n".join(x for x in master.tail(6).splitlines()
+                         if x not in (STEP0_LINE, RESULTS_LINE))
         cause = (f"{exit_text('shaft_dynamics (the master)', code)} after start-up; the run "
                  f"ended early")
         return 128 - code, f"{cause}; its last lines:\n{last}", cause

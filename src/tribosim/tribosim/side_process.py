@@ -123,3 +123,19 @@ def _portable(exc: BaseException) -> BaseException:
         return exc
     except Exception:  # noqa: BLE001 - any pickling failure: keep the text only
         return RuntimeError(f"{type(exc).__name__}: {exc}")
+
+
+def join_quietly(side: Optional[SideProcess]) -> None:
+    """Wait for ``side`` (None: nothing to wait for) and drop what it raises: for work
+    whose error is not the one to report (the caller's own error is, or the work only
+    prepared what reports its own errors). Joining twice is harmless.
+
+    >>> side = SideProcess(lambda: int("x"), mode="thread")
+    >>> join_quietly(side); join_quietly(side); join_quietly(None)
+    """
+    if side is None:
+        return
+    try:
+        side.join()
+    except BaseException:  # noqa: BLE001 - see the docstring: not the error to report
+        pass

@@ -128,5 +128,12 @@ def main(args=None):
     return run_node(ExcitationPublisher, "excitation", args)
 
 
+def console_main() -> None:
+    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
+    from tribo_common.fast_exit import console_main as run_and_exit
+
+    run_and_exit(main)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console_main()

@@ -382,7 +382,9 @@ class ShaftDynamicsMaster(Node):
               f"; master CPU {1e6 * cpu / n:.0f} us per step, "
               f"{1e6 * cpu / max(1, driver.exchange.exchanges):.0f} us per exchange",
               flush=True)
-        return 0
+        if self.result_file:
+            print("RESULTS", flush=True)    # the file is complete: the local launcher
+        return 0                            # writes the result files from it
 
 
 def _raise_stop(signum, _frame):
@@ -450,5 +452,12 @@ def _fail(node, reason: str) -> None:
     node.publish_outcome(reason)
 
 
+def console_main() -> None:
+    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
+    from tribo_common.fast_exit import console_main as run_and_exit
+
+    run_and_exit(main)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console_main()

@@ -173,14 +173,19 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
         from tribosim.cosim_result import CoSimResult
 
         res = CoSimResult.from_npz(result_file)
-        _write_results(res, result_file.parent, args.steady_fraction)
+        _write_results(res, result_file.parent, args.steady_fraction, npz=False)
         written.append(res)
 
     result = run_ros(cfg, run_name=args.name or args.bag, record=record,
                      timeout=args.timeout, out_dir=Path(args.out),
                      startup_timeout=args.startup_timeout, namespace=args.namespace,
                      nodes=parse_nodes(args.nodes, record), after_master=write_files,
-                     roller_topic=args.roller_topic)
+                     roller_topic=args.roller_topic, while_running=prepare_result_files)
+    # nodes stopped, files written, the status watch's ROS context shut down: nothing
+    # is left for the interpreter's finalisation (tribosim.cli.request_fast_exit)
+    from tribosim.cli import request_fast_exit
+
+    request_fast_exit()
     if result.returncode != 0:
         if written:         # the master succeeded but another node failed at the end
             _remove_results(result.run_dir)
@@ -203,6 +208,34 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
     return 0
 
 
+def prepare_result_files() -> None:
+    """Import what :func:`_write_results` needs (the result type, matplotlib with its
+    Agg backend and pyplot: 0.5-0.7 s here) while a ROS run steps and the launcher only
+    waits, instead of after the master, where the result files are the run's tail.
+
+    The calling thread first lowers its own priority (Linux: nice 19 for this thread
+    only), so the import takes the CPU the nodes leave idle: at normal priority it
+    slowed the stepping by 0.15-1.7 s in five alternated pairs, niced by nothing
+    measurable (docs/design/communication_step.md 16.8). A failed import is left to
+    the result files to report.
+    """
+    import os
+    import threading
+
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)
+    except (AttributeError, OSError):       # not Linux: the import at normal priority
+        pass
+    try:
+        from tribosim.cosim_result import CoSimResult  # noqa: F401 - imported for later
+
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401 - imported for later
+    except Exception:  # noqa: BLE001 - preparation only: the figure reports its own error
+        pass
+
+
 def _check_out_dir(run_dir: Path) -> None:
     """Fail before the run when its folder cannot be written (names the path)."""
     from tribosim.ros_run import check_output_dirs
@@ -222,13 +255,14 @@ def _remove_results(run_dir: Path) -> None:
             (run_dir / f).unlink(missing_ok=True)
 
 
-def _write_results(res, run_dir: Path, steady_fraction: float) -> None:
-    """The files of a run, whatever its transport.
+def _write_results(res, run_dir: Path, steady_fraction: float, npz: bool = True) -> None:
+    """The files of a run, whatever its transport (``npz=False``: ``result.npz`` is
+    there already, the ROS master's, which ``res`` was read from).
 
     On an OSError (disk full, permission) the files this call created are removed --
     a partial CSV is worse than none -- and the error propagates (the CLI names the path).
     """
-    from tribosim.side_process import SideProcess
+    from tribosim.side_process import SideProcess, join_quietly
 
     run_dir.mkdir(parents=True, exist_ok=True)
     before = {f: (run_dir / f).exists() for f in RESULT_FILES}
@@ -237,11 +271,12 @@ def _write_results(res, run_dir: Path, steady_fraction: float) -> None:
         # (1.2 s with matplotlib's import): both hold the GIL, so not threads
         csv = SideProcess(lambda: res.to_csv(run_dir / "timeseries.csv"))
         try:
-            res.to_npz(run_dir / "result.npz")
+            if npz:
+                res.to_npz(run_dir / "result.npz")
             res.plot(run_dir / "result.png")
             res.write_summary_json(run_dir / "summary.json", steady_fraction)
         except BaseException:
-            _join_quietly(csv)      # the first error is the one reported
+            join_quietly(csv)      # the first error is the one reported
             raise
         csv.join()
     except OSError:
@@ -249,11 +284,3 @@ def _write_results(res, run_dir: Path, steady_fraction: float) -> None:
             if not before[f]:     # files that were there before (the master's) stay
                 (run_dir / f).unlink(missing_ok=True)
         raise
-
-
-def _join_quietly(side) -> None:
-    """Wait for a side process whose error is not the one to report."""
-    try:
-        side.join()
-    except BaseException:  # noqa: BLE001 - an earlier error of the caller is raised instead
-        pass

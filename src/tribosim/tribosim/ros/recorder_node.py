@@ -491,5 +491,12 @@ def main(args: Sequence[str] | None = None) -> int:
     return 0
 
 
+def console_main() -> None:
+    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
+    from tribo_common.fast_exit import console_main as run_and_exit
+
+    run_and_exit(main)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console_main()
