@@ -8,6 +8,7 @@
 """
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -25,8 +26,11 @@ def _child(body: str) -> subprocess.CompletedProcess:
         atexit.register(lambda: print("ATEXIT", flush=True))
         libc = ctypes.CDLL(None)
     """) + textwrap.dedent(body)
+    # without PYTHONUNBUFFERED (set on these machines): with it, Python makes C's stdout
+    # unbuffered too, and a lost flush could not show
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=60)
+                          timeout=60, env=env)
 
 
 def test_the_code_and_every_buffered_line_survive_and_atexit_is_skipped():
