@@ -255,7 +255,7 @@ class ShaftDynamicsMaster(Node):
                       for name in self.peers_ready if name != RECORDER_NODE]
         conditions += [
             ("the bearing service " + self.client.srv_name, self.client.service_is_ready),
-            ("an excitation publisher", lambda: excitation.subscription.get_publisher_count() >= 1),
+            self._excitation_condition(excitation),
             # excitation + bearing service (use_sim_time) + recorder subscribe to /clock.
             # The bearing's /clock match also gives its response writer time to match
             # this client: starting without it, the first response was lost (measured).
@@ -277,6 +277,29 @@ class ShaftDynamicsMaster(Node):
             if not ok:
                 raise PeerTimeout(f"start-up: {what} not discovered within {self.startup_timeout} s")
         self.check_foreign_endpoints()
+
+    def _excitation_condition(self, excitation: RosExcitationProvider):
+        """(what, condition) of the start-up wait for the excitation publisher.
+
+        When the run's excitation node (parameter ``excitation_node``, default
+        ``excitation``) is one of the servers started beside this master
+        (``wait_for_nodes``), the publisher must be that node's, seen in the graph:
+        any publisher let a stray that was up first stand in for it, and the
+        foreign-endpoint check right after could then run before the run's own
+        writer was discovered (a stray passed unrefused once in a CI run). Otherwise
+        (the excitation on another host), any publisher.
+        """
+        name = str(self._param("excitation_node", "excitation"))
+        if name not in self.peers_ready:
+            return ("an excitation publisher",
+                    lambda: excitation.subscription.get_publisher_count() >= 1)
+        topic, ns = excitation.subscription.topic_name, self.get_namespace()
+
+        def own_writer() -> bool:
+            return any(i.node_name == name and i.node_namespace == ns
+                       for i in self.get_publishers_info_by_topic(topic))
+        return (f"the excitation publisher of {ns.rstrip('/')}/{name}",
+                lambda: excitation.subscription.get_publisher_count() >= 1 and own_writer())
 
     def publish_clock(self, t: float) -> None:
         from tribo_common.ros.stamps import set_stamp
