@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def _child(body: str) -> subprocess.CompletedProcess:
     code = textwrap.dedent("""
         import atexit, ctypes, sys
-        from tribo_common.fast_exit import console_main
+        from tribo_common.fast_exit import console_entry
         atexit.register(lambda: print("ATEXIT", flush=True))
         libc = ctypes.CDLL(None)
     """) + textwrap.dedent(body)
@@ -39,7 +39,7 @@ def test_the_code_and_every_buffered_line_survive_and_atexit_is_skipped():
             print("python line")                 # block-buffered: stdout is a pipe
             libc.printf(b"c line\\n")              # C stdio, buffered too
             return 3
-        console_main(main)
+        console_entry(main)()
     """)
     assert r.returncode == 3, r.stderr
     assert "python line" in r.stdout and "c line" in r.stdout
@@ -47,12 +47,12 @@ def test_the_code_and_every_buffered_line_survive_and_atexit_is_skipped():
 
 
 def test_none_from_main_is_exit_code_zero():
-    assert _child("console_main(lambda: None)").returncode == 0
+    assert _child("console_entry(lambda: None)()").returncode == 0
 
 
 @pytest.mark.parametrize("body, code, text", [
-    ("def main():\n    raise RuntimeError('boom')\nconsole_main(main)", 1, "RuntimeError: boom"),
-    ("def main():\n    raise SystemExit(4)\nconsole_main(main)", 4, ""),
+    ("def main():\n    raise RuntimeError('boom')\nconsole_entry(main)()", 1, "RuntimeError: boom"),
+    ("def main():\n    raise SystemExit(4)\nconsole_entry(main)()", 4, ""),
 ])
 def test_an_exception_leaves_the_usual_way(body, code, text):
     r = _child(body)

@@ -34,8 +34,10 @@ def exit_now(code: int) -> NoReturn:
     os._exit(code)
 
 
-def console_main(main: Callable[[], Optional[int]]) -> NoReturn:
-    """The console script of a ROS process: ``main()``, then :func:`exit_now` with its
-    exit code. An exception out of ``main`` (and a ``SystemExit``, e.g. ``--help``)
-    leaves the usual way, with its traceback."""
-    exit_now(int(main() or 0))
+def console_entry(main: Callable[[], Optional[int]]) -> Callable[[], NoReturn]:
+    """The console script of a ROS process: a function that runs ``main()``, then
+    :func:`exit_now` with its exit code. An exception out of ``main`` (and a
+    ``SystemExit``, e.g. ``--help``) leaves the usual way, with its traceback."""
+    def console_main() -> NoReturn:
+        exit_now(int(main() or 0))
+    return console_main

@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any, Callable, Optional, Sequence
 
 import yaml
+from tribo_common.ros import RESULTS_LINE, STEP0_LINE
 
 from .config import RPM, Config
 from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
@@ -52,11 +53,6 @@ EXIT_NODE_EXITED = 6
 ABSOLUTE_NAMES = ("/clock", "/recorder/status", "/recorder/stop", "/excitation_state",
                   "/bearing_kinematics", "/roller_states", "/run_outcome",
                   "/compute_bearing_forces/_service_event")
-#: The local master's stdout lines the launcher acts on (ros_protocol.md 14.3): step 0
-#: taken (the start-up mark when the status watch was later), and the result file
-#: complete (the launcher writes the result files from it while the master shuts down).
-STEP0_LINE = "STEP0"
-RESULTS_LINE = "RESULTS"
 #: Lines of a node's output forwarded to the terminal during a run.
 _FORWARD = ("ERROR", "error", "FATAL", "Traceback", "WARN")
 

@@ -31,6 +31,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from tribo_interfaces.msg import ExcitationState
 
+from tribo_common.fast_exit import console_entry
 from tribo_common.ros.executor import FailureReporter, run_node
 
 from tribo_common.ros.excitation_conversions import excitation_to_msg
@@ -128,11 +129,8 @@ def main(args=None):
     return run_node(ExcitationPublisher, "excitation", args)
 
 
-def console_main() -> None:
-    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
-    from tribo_common.fast_exit import console_main as run_and_exit
-
-    run_and_exit(main)
+#: The console script: :func:`main`, then a fast exit (tribo_common.fast_exit).
+console_main = console_entry(main)
 
 
 if __name__ == "__main__":

@@ -52,6 +52,9 @@ from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.ros.status import READY, RUNNING, StatusPublisher
 
+from tribo_common.fast_exit import console_entry
+from tribo_common.ros import RESULTS_LINE, STEP0_LINE
+
 from .providers import PeerError, PeerTimeout, RosBearingProvider, RosExcitationProvider, spin_until
 
 
@@ -367,7 +370,7 @@ class ShaftDynamicsMaster(Node):
         log.info(f"all peers matched; running {driver.n_steps} steps of {driver.time_step} s, "
                  f"exchange every {driver.exchange_every} steps")
         self.node_status.publish(RUNNING)    # latched ~/status: the launcher waits on it
-        print("STEP0", flush=True)      # for people, and the local launcher's step-0 mark
+        print(STEP0_LINE, flush=True)   # for people, and the local launcher's step-0 mark
         self.publish_clock(0.0)
 
         last = driver.n_steps
@@ -406,7 +409,7 @@ class ShaftDynamicsMaster(Node):
               f"{1e6 * cpu / max(1, driver.exchange.exchanges):.0f} us per exchange",
               flush=True)
         if self.result_file:
-            print("RESULTS", flush=True)    # the file is complete: the local launcher
+            print(RESULTS_LINE, flush=True)  # the file is complete: the local launcher
         return 0                            # writes the result files from it
 
 
@@ -475,11 +478,8 @@ def _fail(node, reason: str) -> None:
     node.publish_outcome(reason)
 
 
-def console_main() -> None:
-    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
-    from tribo_common.fast_exit import console_main as run_and_exit
-
-    run_and_exit(main)
+#: The console script: :func:`main`, then a fast exit (tribo_common.fast_exit).
+console_main = console_entry(main)
 
 
 if __name__ == "__main__":

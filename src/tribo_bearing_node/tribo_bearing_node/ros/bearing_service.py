@@ -45,6 +45,7 @@ from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.ros.conversions import forces_to_msg, kinematics_from_msg
 from tribo_common.bearing_exchange import STATUS_BAD_INPUT, STATUS_ERROR, BearingKinematicsSample
+from tribo_common.fast_exit import console_entry
 from tribo_common.ros.executor import FailureReporter, describe_exception, run_node
 from tribo_common.ros.params import sections_from_node, sections_or_preset
 from ..validity import MAX_ABS_DISPLACEMENT, bounds_of, check_displacement, check_speed
@@ -211,11 +212,8 @@ def main(args=None):
     return run_node(BearingService, "bearing_service", args)
 
 
-def console_main() -> None:
-    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
-    from tribo_common.fast_exit import console_main as run_and_exit
-
-    run_and_exit(main)
+#: The console script: :func:`main`, then a fast exit (tribo_common.fast_exit).
+console_main = console_entry(main)
 
 
 if __name__ == "__main__":

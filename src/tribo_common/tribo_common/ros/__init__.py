@@ -3,3 +3,10 @@
 Everything under a ``ros/`` subpackage may import ROS; nothing outside may
 (``tests/workspace/test_ros_boundary.py``).
 """
+
+#: The master's stdout lines its local launcher acts on (docs/design/ros_protocol.md
+#: 14.3): step 0 taken (the start-up mark when the status watch was later), and the
+#: result file complete (the launcher writes the result files from it while the master
+#: shuts down). Plain strings: importing them imports no ROS.
+STEP0_LINE = "STEP0"
+RESULTS_LINE = "RESULTS"

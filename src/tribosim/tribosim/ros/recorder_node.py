@@ -65,6 +65,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
+from tribo_common.fast_exit import console_entry
+
 #: (topic, type) recorded by default, and waited for: every topic of a ROS run.
 DEFAULT_TOPICS: list[tuple[str, str]] = [
     ("/clock", "rosgraph_msgs/msg/Clock"),
@@ -491,11 +493,8 @@ def main(args: Sequence[str] | None = None) -> int:
     return 0
 
 
-def console_main() -> None:
-    """The console script: :func:`main`, then a fast exit (tribo_common.fast_exit)."""
-    from tribo_common.fast_exit import console_main as run_and_exit
-
-    run_and_exit(main)
+#: The console script: :func:`main`, then a fast exit (tribo_common.fast_exit).
+console_main = console_entry(main)
 
 
 if __name__ == "__main__":
