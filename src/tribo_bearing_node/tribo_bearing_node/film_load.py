@@ -213,14 +213,18 @@ def _corrected_law_z(lnq: float, z: float, ln_a: float, cg: float,
             wg = w * inv_g
             n -= 0.5 * wg
             dn -= 0.25 * wg * inv_g
-    gz = g / z
-    t = k_oil * (gz * gz)                    # (h_ff/h_oil)^2
-    rs = 1.0 / math.sqrt(1.0 + t)
-    ln_h += math.log(g * rs)
-    inv1pt = rs * rs
+    # t = (h_ff/h_oil)^2 = k_oil g^2/z^2, so 1/(1 + t) = z^2/(z^2 + k_oil g^2) and
+    # ln(g/sqrt(1 + t)) = ln(g^2/(1 + t))/2: one division, no square root
+    g2 = g * g
+    z2 = z * z
+    kg2 = k_oil * g2
+    inv_den = 1.0 / (z2 + kg2)
+    inv1pt = z2 * inv_den                    # 1/(1 + t)
+    t_inv1pt = kg2 * inv_den                 # t/(1 + t)
+    ln_h += 0.5 * math.log(g2 * inv1pt)
     n_ff = n
     n = n_ff * inv1pt
-    dn = dn * inv1pt - 2.0 * (t * inv1pt) * inv1pt * n_ff * n_ff
+    dn = dn * inv1pt - 2.0 * t_inv1pt * inv1pt * n_ff * n_ff
     return ln_h, n, dn
 
 
@@ -232,7 +236,8 @@ def corrected_film_log_lnq(lnq: float, ln_a: float, cg: float, ln_h_oil: float,
     With the default starvation exponent gamma = 2 both corrections share one exp:
     z = Q^0.1 = e^(0.1 ln Q) gives the Gupta numerator's w = cg sqrt(Q) = cg z^5 and
     the starvation ratio t = (h_ff/h_oil)^2 = k_oil g^2/z^2 (k_oil = (A/h_oil)^2), and
-    ln h = ln A - 0.1 ln Q + ln(g/sqrt(1 + t)) takes one log. Otherwise: Gupta
+    ln h = ln A - 0.1 ln Q + ln(g^2/(1 + t))/2 takes one log and, with 1/(1 + t) =
+    z^2/(z^2 + k_oil g^2), one division and no square root. Otherwise: Gupta
     numerator w = cg e^(ln Q/2), ln g = ln(1 - w) (one exp, one log; below
     ``GUPTA_NUMERATOR_FLOOR`` held); starvation: starvation.starved_log_terms (one
     exp, one log1p). Same values as corrected_film_log to round-off (ln g and
