@@ -13,6 +13,7 @@
 """
 from __future__ import annotations
 
+import math
 import os
 import signal
 import subprocess
@@ -316,11 +317,10 @@ def test_server_killed_during_the_run_is_reported_as_during_the_run(tmp_path):
     assert "bearing_service was killed by SIGKILL during the run" in s.outcome["text"], s.outcome
 
 
-def test_master_refuses_a_foreign_publisher_on_its_names(tmp_path, start_process, monkeypatch):
-    """A stray excitation node in the run's namespace: the run stops, naming it -- also
-    when the run's own excitation node is slow to start (held 3 s here), where the
-    stray, already up, could otherwise feed the whole short run (seen on a loaded
-    machine): the master waits for its local servers' ready status first."""
+def _run_beside_a_stray(tmp_path, start_process, monkeypatch, node: str, ns: str):
+    """A short run in namespace ``ns`` with a stray copy of the run's node ``node``
+    (named ``stray_<node>``) up first and the run's own ``node`` held 3 s in start-up
+    (a sitecustomize hook); returns the run's RosRunResult."""
     from tribo_common.ros.status import status_topic
     from tribosim.processes import executable
     from tribosim.ros_run import namespace_args, run_ros, write_run_files
@@ -328,20 +328,40 @@ def test_master_refuses_a_foreign_publisher_on_its_names(tmp_path, start_process
     cfg = load_config()
     cfg = Config({**cfg.raw, "simulation": {**cfg.raw["simulation"], "duration": 0.0005}}, cfg.path)
     _, params = write_run_files(cfg, tmp_path / "stray")
-    ns = "/tribosim_stray01"
-    stray = start_process([executable("excitation"), "--ros-args", "--params-file", str(params),
-                           *namespace_args(ns), "-r", "__node:=stray_excitation"])
-    stray.wait_ready(status_topic(ns, "stray_excitation"), timeout=120)
+    stray = start_process([executable(node), "--ros-args", "--params-file", str(params),
+                           *namespace_args(ns), "-r", f"__node:=stray_{node}"])
+    stray.wait_ready(status_topic(ns, f"stray_{node}"), timeout=120)
     hook = tmp_path / "hook"
     hook.mkdir()
     (hook / "sitecustomize.py").write_text(
         "import os, sys, time\n"
-        "if os.path.basename(sys.argv[0]) == 'excitation':\n"
+        f"if os.path.basename(sys.argv[0]) == {node!r}:\n"
         "    time.sleep(3.0)\n")
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(
         p for p in (str(hook), os.environ.get("PYTHONPATH", "")) if p))
-    res = run_ros(cfg, run_name="refused", record=False, quiet=True, out_dir=tmp_path / "out",
-                  namespace=ns)
+    return run_ros(cfg, run_name="refused", record=False, quiet=True, out_dir=tmp_path / "out",
+                   namespace=ns)
+
+
+def test_master_refuses_a_foreign_publisher_on_its_names(tmp_path, start_process, monkeypatch):
+    """A stray excitation node in the run's namespace: the run stops, naming it -- also
+    when the run's own excitation node is slow to start (held 3 s here), where the
+    stray, already up, could otherwise feed the whole short run (seen on a loaded
+    machine): the master waits for its local servers' ready status first."""
+    res = _run_beside_a_stray(tmp_path, start_process, monkeypatch, "excitation",
+                              "/tribosim_stray01")
     assert res.returncode == 5, res.message
     assert "foreign endpoint: 2 publishers on /tribosim_stray01/excitation_state" in res.message
     assert "/tribosim_stray01/stray_excitation" in res.message
+
+
+def test_master_refuses_a_foreign_server_on_its_names(tmp_path, start_process, monkeypatch):
+    """A stray bearing node in the run's namespace, up before the run's own (held 3 s):
+    the master waits for the run's own server, not any, so the foreign-endpoint check at
+    start-up sees both and the run stops before its first step, naming the stray."""
+    res = _run_beside_a_stray(tmp_path, start_process, monkeypatch, "bearing_service",
+                              "/tribosim_stray02")
+    assert res.returncode == 5, res.message
+    assert "foreign endpoint: 2 servers on /tribosim_stray02/compute_bearing_forces" in res.message
+    assert "/tribosim_stray02/stray_bearing_service" in res.message, res.message
+    assert math.isnan(res.startup_s), "the run took a step with a stray server"

@@ -43,7 +43,7 @@ import time
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
+from rclpy.node import Node, NodeNameNonExistentError
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import String
@@ -219,10 +219,13 @@ class ShaftDynamicsMaster(Node):
         excitation node, this master. A second one is another run in the same
         ROS_DOMAIN_ID and namespace (or a stray node), whose messages would mix in.
         """
-        n_servers = self.count_services(self.client.srv_name)
+        service = self.resolve_service_name(self.client.srv_name)
+        n_servers = self.count_services(service)
         if n_servers > 1:
-            raise ForeignEndpoint(f"{n_servers} servers on {self.client.srv_name} (expected "
-                                  f"1, this run's bearing_service)")
+            names = self._server_names(service, n_servers)
+            raise ForeignEndpoint(f"{n_servers} servers on {service} ({', '.join(names)}); "
+                                  f"expected 1, this run's "
+                                  f"{self._param('bearing_node', 'bearing_service')}")
         rollers = ((self.roller_pub.topic_name, 1, "this master") if self.roller_topic else
                    (self.resolve_topic_name("roller_states"), 0,
                     "none: this master's roller_states_topic is off"))
@@ -235,6 +238,26 @@ class ShaftDynamicsMaster(Node):
                 names = self._publisher_names(topic, infos)
                 raise ForeignEndpoint(f"{len(infos)} publishers on {topic} ({', '.join(names)});"
                                       f" expected {expected}, {owner}")
+
+    def _node_serves(self, name: str, ns: str, service: str) -> bool:
+        """True if node ``ns``/``name`` is seen serving ``service`` (fully qualified)."""
+        try:
+            served = self.get_service_names_and_types_by_node(name, ns)
+        except NodeNameNonExistentError:          # not in the graph (yet)
+            return False
+        return any(srv == service for srv, _types in served)
+
+    def _server_names(self, service: str, count: int, settle: float = 2.0) -> list[str]:
+        """Full node names of ``service``'s servers, waiting up to ``settle`` s until
+        ``count`` are named (a node's name can be discovered after its endpoints)."""
+        deadline = time.monotonic() + settle
+        while True:
+            names = sorted(f"{ns.rstrip('/')}/{name}"
+                           for name, ns in self.get_node_names_and_namespaces()
+                           if self._node_serves(name, ns, service))
+            if len(names) >= count or time.monotonic() >= deadline:
+                return names
+            time.sleep(0.05)
 
     def _publisher_names(self, topic: str, infos, settle: float = 2.0) -> list[str]:
         """Full node names of ``topic``'s publishers, waiting up to ``settle`` s for names.
@@ -257,7 +280,7 @@ class ShaftDynamicsMaster(Node):
         conditions = [(f"{name}'s ready status", lambda n=name: self.peers_ready[n])
                       for name in self.peers_ready if name != RECORDER_NODE]
         conditions += [
-            ("the bearing service " + self.client.srv_name, self.client.service_is_ready),
+            self._bearing_condition(),
             self._excitation_condition(excitation),
             # excitation + bearing service (use_sim_time) + recorder subscribe to /clock.
             # The bearing's /clock match also gives its response writer time to match
@@ -281,28 +304,45 @@ class ShaftDynamicsMaster(Node):
                 raise PeerTimeout(f"start-up: {what} not discovered within {self.startup_timeout} s")
         self.check_foreign_endpoints()
 
-    def _excitation_condition(self, excitation: RosExcitationProvider):
-        """(what, condition) of the start-up wait for the excitation publisher.
+    def _own_endpoint_condition(self, param: str, default: str, what: str, matched,
+                                owns):
+        """(what, condition) of the start-up wait for a peer's endpoint.
 
-        When the run's excitation node (parameter ``excitation_node``, default
-        ``excitation``) is one of the servers started beside this master
-        (``wait_for_nodes``), the publisher must be that node's, seen in the graph:
-        any publisher let a stray that was up first stand in for it, and the
-        foreign-endpoint check right after could then run before the run's own
-        writer was discovered (a stray passed unrefused once in a CI run). Otherwise
-        (the excitation on another host), any publisher.
+        When the peer node (parameter ``param``, default ``default``) is one of the
+        servers started beside this master (``wait_for_nodes``), the endpoint must be
+        that node's, seen in the graph (``owns(name, namespace)``): any matching endpoint
+        (``matched()``) let a stray that was up first stand in for it, and the
+        foreign-endpoint check right after could then run before the run's own endpoint
+        was discovered (a stray excitation node passed unrefused once in a CI run).
+        Otherwise (the peer on another host, a rig), any matching endpoint.
         """
-        name = str(self._param("excitation_node", "excitation"))
+        name = str(self._param(param, default))
         if name not in self.peers_ready:
-            return ("an excitation publisher",
-                    lambda: excitation.subscription.get_publisher_count() >= 1)
-        topic, ns = excitation.subscription.topic_name, self.get_namespace()
+            return what, matched
+        ns = self.get_namespace()
+        return (f"{what} of {ns.rstrip('/')}/{name}",
+                lambda: matched() and owns(name, ns))
 
-        def own_writer() -> bool:
+    def _excitation_condition(self, excitation: RosExcitationProvider):
+        """Start-up wait for the excitation publisher (:meth:`_own_endpoint_condition`;
+        parameter ``excitation_node``, default ``excitation``)."""
+        topic = excitation.subscription.topic_name
+
+        def owns(name: str, ns: str) -> bool:
             return any(i.node_name == name and i.node_namespace == ns
                        for i in self.get_publishers_info_by_topic(topic))
-        return (f"the excitation publisher of {ns.rstrip('/')}/{name}",
-                lambda: excitation.subscription.get_publisher_count() >= 1 and own_writer())
+        return self._own_endpoint_condition(
+            "excitation_node", "excitation", "the excitation publisher",
+            lambda: excitation.subscription.get_publisher_count() >= 1, owns)
+
+    def _bearing_condition(self):
+        """Start-up wait for the bearing service (:meth:`_own_endpoint_condition`;
+        parameter ``bearing_node``, default ``bearing_service``)."""
+        service = self.resolve_service_name(self.client.srv_name)   # srv_name may be relative
+        return self._own_endpoint_condition(
+            "bearing_node", "bearing_service", "the bearing service " + service,
+            self.client.service_is_ready,
+            lambda name, ns: self._node_serves(name, ns, service))
 
     def publish_clock(self, t: float) -> None:
         from tribo_common.ros.stamps import set_stamp
