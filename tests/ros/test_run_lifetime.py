@@ -357,8 +357,10 @@ def test_master_refuses_a_foreign_publisher_on_its_names(tmp_path, start_process
 
 def test_master_refuses_a_foreign_server_on_its_names(tmp_path, start_process, monkeypatch):
     """A stray bearing node in the run's namespace, up before the run's own (held 3 s):
-    the master waits for the run's own server, not any, so the foreign-endpoint check at
-    start-up sees both and the run stops before its first step, naming the stray."""
+    the run is refused before its first step, naming the stray. (That the start-up wait
+    takes the run's own server, not any, is tested against the graph in
+    test_startup_endpoints.py: here the race window is small, and this run was refused
+    with the old rule too.)"""
     res = _run_beside_a_stray(tmp_path, start_process, monkeypatch, "bearing_service",
                               "/tribosim_stray02")
     assert res.returncode == 5, res.message
