@@ -202,8 +202,8 @@ def _corrected_law_z(lnq: float, z: float, ln_a: float, cg: float,
     n = DT_EXP_W
     dn = 0.0
     g = 1.0
+    z2 = z * z
     if cg > 0.0:
-        z2 = z * z
         w = cg * (z2 * z2 * z)
         g = 1.0 - w
         if g < GUPTA_NUMERATOR_FLOOR:
@@ -216,7 +216,6 @@ def _corrected_law_z(lnq: float, z: float, ln_a: float, cg: float,
     # t = (h_ff/h_oil)^2 = k_oil g^2/z^2, so 1/(1 + t) = z^2/(z^2 + k_oil g^2) and
     # ln(g/sqrt(1 + t)) = ln(g^2/(1 + t))/2: one division, no square root
     g2 = g * g
-    z2 = z * z
     kg2 = k_oil * g2
     inv_den = 1.0 / (z2 + kg2)
     inv1pt = z2 * inv_den                    # 1/(1 + t)
