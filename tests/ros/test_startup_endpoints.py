@@ -30,6 +30,7 @@ class _Probe:
         self.node = node
         self.peers_ready = local_servers
         self.client = node.create_client(ComputeBearingForces, f"{NS}/compute_bearing_forces")
+        self.service_name = node.resolve_service_name(self.client.srv_name)
 
     def condition(self):
         return self._master._bearing_condition(self)
@@ -49,9 +50,6 @@ class _Probe:
 
     def get_namespace(self) -> str:
         return NS
-
-    def resolve_service_name(self, name: str) -> str:
-        return self.node.resolve_service_name(name)
 
     def get_service_names_and_types_by_node(self, name: str, ns: str):
         return self.node.get_service_names_and_types_by_node(name, ns)

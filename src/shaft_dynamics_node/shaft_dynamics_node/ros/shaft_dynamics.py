@@ -153,6 +153,8 @@ class ShaftDynamicsMaster(Node):
         self.roller_pub = (self.create_publisher(RollerStatesStamped, "roller_states", STEP_QOS)
                            if self.roller_topic else None)
         self.client = self.create_client(ComputeBearingForces, service)
+        # fully qualified (the client's srv_name is the name as given, maybe relative)
+        self.service_name = self.resolve_service_name(service)
         # the run's servers started beside this master (the launcher names them): their
         # latched ready status is waited for, so a stray node on the run's names cannot
         # stand in for one that is still starting (it is then refused: two publishers);
@@ -219,7 +221,7 @@ class ShaftDynamicsMaster(Node):
         excitation node, this master. A second one is another run in the same
         ROS_DOMAIN_ID and namespace (or a stray node), whose messages would mix in.
         """
-        service = self.resolve_service_name(self.client.srv_name)
+        service = self.service_name
         n_servers = self.count_services(service)
         if n_servers > 1:
             names = self._server_names(service, n_servers)
@@ -338,7 +340,7 @@ class ShaftDynamicsMaster(Node):
     def _bearing_condition(self):
         """Start-up wait for the bearing service (:meth:`_own_endpoint_condition`;
         parameter ``bearing_node``, default ``bearing_service``)."""
-        service = self.resolve_service_name(self.client.srv_name)   # srv_name may be relative
+        service = self.service_name
         return self._own_endpoint_condition(
             "bearing_node", "bearing_service", "the bearing service " + service,
             self.client.service_is_ready,
