@@ -57,6 +57,10 @@ def service(start_process, tmp_path, ros_node, spin):
     return call, model
 
 
+ROLLER_FIELDS = ("angle", "contact_force", "film_thickness", "deformation",
+                 "contact_stiffness", "film_stiffness", "lambda_ratio")
+
+
 def test_answers_equal_the_in_process_model(service):
     call, model = service
     for step, (y, z) in enumerate([((1e-6, -2e-6), (0.5e-6, 3e-6)), ((0.0, 0.0), (0.0, 0.0)),
@@ -71,7 +75,11 @@ def test_answers_equal_the_in_process_model(service):
         np.testing.assert_array_equal(got.damping, ref.damping)
         np.testing.assert_array_equal(got.min_film_thickness, ref.min_film_thickness)
         assert len(got.rollers) == 2
-        np.testing.assert_array_equal(got.rollers[1].contact_force, ref.rollers[1].contact_force)
+        for mine, theirs in zip(got.rollers, ref.rollers):
+            assert mine.bearing_index == theirs.bearing_index
+            for field in ROLLER_FIELDS:
+                np.testing.assert_array_equal(getattr(mine, field), getattr(theirs, field),
+                                              err_msg=field)
 
 
 @pytest.mark.parametrize("mutate, field", [

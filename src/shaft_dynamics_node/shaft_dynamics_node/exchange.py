@@ -279,12 +279,11 @@ class ExchangeState:
         F = np.ascontiguousarray(forces.force, dtype=np.float64).reshape(-1)
         kernel_exchange_store(n1, F, qe, ve, angle, self.xs, self.xi, self.masks,
                               self.kernel_params)
-        g = forces.max_contact_force_gradient
-        for b in range(self.xq.shape[0]):
-            gb = (0.0, 0.0, 0.0) if g is None else (float(g[b][0]), float(g[b][1]),
-                                                     float(g[b][2]))
-            kernel_contact_force_store(self.xq, b, float(forces.max_contact_force[b]), *gb,
-                                       float(angle))
+        # kernel_contact_force_store for every bearing at once (the same values)
+        xq, g = self.xq, forces.max_contact_force_gradient
+        xq[:, XQ_Q] = forces.max_contact_force
+        xq[:, XQ_DY:XQ_DA + 1] = 0.0 if g is None else np.reshape(g, (-1, 3))
+        xq[:, XQ_ANGLE] = angle
         self.last = forces
 
     def mark_lockstep(self, n1: int, forces: BearingForcesSample) -> None:

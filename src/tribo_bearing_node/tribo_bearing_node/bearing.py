@@ -16,7 +16,8 @@ from .kernel_layout import MODEL_CODES, pack_kernel_params
 from .kinematics_input import one_state, state_arrays, state_matrix
 from .parameters import BearingParameters
 from .race_force import (OUT_LENGTH, R_ANGLE, R_DELTA, R_H, R_KC, R_KEHL, R_LAMBDA, R_Q,
-                         ROLLER_COLUMNS, evaluate_bearing, evaluate_bearings, evaluate_rollers)
+                         ROLLER_COLUMNS, evaluate_bearing, evaluate_bearings,
+                         evaluate_bearings_rollers, evaluate_rollers)
 
 
 class BearingModel:
@@ -86,7 +87,14 @@ class BearingModel:
         state = state_matrix(kinematics)
         n = state.shape[1]
         out = np.empty((n, OUT_LENGTH))     # per call: compute may run in several threads
-        evaluate_bearings(state, self.kernel_params, self.kernel_crown, self.kernel_slice_x, out)
+        if want_rollers:
+            # the bearings and their roller tables in one kernel call
+            tab = np.empty((n, self.roller_count, len(ROLLER_COLUMNS)))
+            evaluate_bearings_rollers(state, self.kernel_params, self.kernel_crown,
+                                      self.kernel_slice_x, out, tab)
+        else:
+            evaluate_bearings(state, self.kernel_params, self.kernel_crown,
+                              self.kernel_slice_x, out)
         force = out[:, 0:2].copy()
         stiff = out[:, 2:6].reshape(n, 2, 2).copy()
         damp = out[:, 6:10].reshape(n, 2, 2).copy()
@@ -103,10 +111,7 @@ class BearingModel:
             message = (f"film iteration did not converge for bearing(s) {bad} within "
                        f"film_solver.max_iterations = {self.params.film_solver.max_iterations}"
                        f" (tolerance {self.params.film_solver.tolerance})")
-        rollers = None
-        if want_rollers:
-            y, z, yd, zd, w, th = state
-            rollers = [self._roller_states(i, y, z, yd, zd, w, th) for i in range(n)]
+        rollers = [_roller_sample(i, tab[i]) for i in range(n)] if want_rollers else None
         return BearingForcesSample(step=kinematics.step, status=status, message=message,
                                    force=force, stiffness=stiff, damping=damp,
                                    film_iterations=iters, film_converged=conv,
@@ -126,10 +131,14 @@ class BearingModel:
         evaluate_rollers(float(y[i]), float(z[i]), float(yd[i]), float(zd[i]),
                          float(w[i]), float(th[i]), self.kernel_params, self.kernel_crown,
                          self.kernel_slice_x, tab)
-        return RollerStatesSample(bearing_index=i, angle=tab[:, R_ANGLE].copy(),
-                                  contact_force=tab[:, R_Q].copy(),
-                                  film_thickness=tab[:, R_H].copy(),
-                                  deformation=tab[:, R_DELTA].copy(),
-                                  contact_stiffness=tab[:, R_KC].copy(),
-                                  film_stiffness=tab[:, R_KEHL].copy(),
-                                  lambda_ratio=tab[:, R_LAMBDA].copy())
+        return _roller_sample(i, tab)
+
+
+def _roller_sample(i: int, tab: np.ndarray) -> RollerStatesSample:
+    """RollerStatesSample of bearing ``i`` from its (Z, 11) roller table: the columns
+    become the rows of one contiguous copy, and the fields are views of those rows."""
+    cols = tab.T.copy()
+    return RollerStatesSample(bearing_index=i, angle=cols[R_ANGLE], contact_force=cols[R_Q],
+                              film_thickness=cols[R_H], deformation=cols[R_DELTA],
+                              contact_stiffness=cols[R_KC], film_stiffness=cols[R_KEHL],
+                              lambda_ratio=cols[R_LAMBDA])

@@ -269,10 +269,23 @@ def evaluate_bearings(state, p, crown, slice_x, out):
                          state[5, i], p, crown, slice_x, out[i])
 
 
+@njit(cache=True, error_model="numpy")
+def evaluate_bearings_rollers(state, p, crown, slice_x, out, rollers):
+    """:func:`evaluate_bearings` and the per-roller table of every bearing in one call:
+    ``rollers[i]`` (shape (Z, 11), ROLLER_COLUMNS) = :func:`evaluate_rollers` of column
+    i. Same kernels: the outputs are those of the separate calls bit for bit."""
+    for i in range(state.shape[1]):
+        evaluate_bearing(state[0, i], state[1, i], state[2, i], state[3, i], state[4, i],
+                         state[5, i], p, crown, slice_x, out[i])
+        evaluate_rollers(state[0, i], state[1, i], state[2, i], state[3, i], state[4, i],
+                         state[5, i], p, crown, slice_x, rollers[i])
+
+
 # these kernels inline jitted functions of the package's other modules (film, contact,
 # damping, thermal, starvation, ...): numba keys their cache on this file only, so
 # rebuild it when any physics source of the package changes (tribo_common.numba_cache,
 # rule 2) -- else a cached kernel silently runs the old callees
 _SOURCES = sorted(Path(__file__).parent.glob("*.py"))
-for _kernel in (evaluate_bearing, evaluate_rollers, evaluate_bearings):
+for _kernel in (evaluate_bearing, evaluate_rollers, evaluate_bearings,
+                evaluate_bearings_rollers):
     invalidate_if_changed(_kernel, _SOURCES)

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from tribo_bearing_node.bearing import BearingModel
-from tribo_bearing_node.race_force import OUT_LENGTH, R_DELTA, R_KA, R_P, R_Q, evaluate_bearing
+from tribo_bearing_node.race_force import (OUT_LENGTH, R_ANGLE, R_DELTA, R_H, R_KA, R_KC, R_KEHL,
+                                          R_LAMBDA, R_P, R_Q, evaluate_bearing)
 from tribo_common.bearing_exchange import (STATUS_NOT_CONVERGED, STATUS_OK,
                                           BearingKinematicsSample)
 
@@ -281,7 +282,21 @@ def test_compute_calls_the_kernel_per_bearing(make_model):
         r2 = model.roller_states(kin, i)
         assert np.array_equal(r.contact_force, r2.contact_force)
         assert np.array_equal(r.lambda_ratio, r2.film_thickness / 91.3e-9)
-    assert model.compute(kin).rollers is None
+        # the one-call kernel (bearings and roller tables together) gives every field of
+        # the per-bearing roller kernel bit for bit
+        tab = model.rollers_table(kin.y[i], kin.z[i], kin.ydot[i], kin.zdot[i],
+                                  kin.shaft_speed[i], kin.shaft_angle[i])
+        for field, col in (("angle", R_ANGLE), ("contact_force", R_Q),
+                           ("film_thickness", R_H), ("deformation", R_DELTA),
+                           ("contact_stiffness", R_KC), ("film_stiffness", R_KEHL),
+                           ("lambda_ratio", R_LAMBDA)):
+            assert np.array_equal(getattr(r, field), tab[:, col]), field
+    plain = model.compute(kin)
+    assert plain.rollers is None
+    # asking for the rollers changes none of the bearing outputs
+    for field in ("force", "stiffness", "damping", "min_film_thickness",
+                  "max_contact_force", "max_contact_force_gradient", "film_iterations"):
+        assert np.array_equal(getattr(plain, field), getattr(res, field)), field
 
 
 def test_compute_reports_non_convergence_but_returns_forces(make_model):

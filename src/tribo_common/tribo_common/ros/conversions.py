@@ -3,8 +3,9 @@
 
 float64 values cross unchanged (CDR carries every bit), so a co-simulation over ROS
 computes exactly what the in-process one does. Arrays go through ``array.array``
-buffers, never element by element, and all the float arrays of one message side
-through one joined buffer (docs/design/communication_step.md 16.8).
+buffers, never element by element: the receiving side reads the float arrays of one
+message through one joined buffer, the sending side fills each field from its own
+``tobytes`` (docs/design/communication_step.md 16.8).
 """
 from __future__ import annotations
 
@@ -49,13 +50,6 @@ def _float_arrays(fields):
     return [from_float_array(f) for f in fields]
 
 
-def _float_fields(table: np.ndarray) -> list[array.array]:
-    """Rows of a float64 (k, n) table -> k ``array.array('d')`` of n values."""
-    blob = np.ascontiguousarray(table, dtype=np.float64).tobytes()
-    step = 8 * table.shape[1] if table.ndim == 2 else 0
-    return [array.array("d", blob[i * step:(i + 1) * step]) for i in range(table.shape[0])]
-
-
 def kinematics_to_msg(k: BearingKinematicsSample,
                       msg: BearingKinematics | None = None) -> BearingKinematics:
     """BearingKinematicsSample -> BearingKinematics message.
@@ -87,12 +81,15 @@ def kinematics_from_msg(msg: BearingKinematics) -> BearingKinematicsSample:
 
 
 def roller_states_to_msg(r: RollerStatesSample) -> RollerStates:
+    """RollerStatesSample -> RollerStates message (each field through its own buffer:
+    seven ``tobytes`` cost less than joining the fields into one table first)."""
     msg = RollerStates()
     msg.bearing_index = int(r.bearing_index)
     (msg.angle, msg.contact_force, msg.film_thickness, msg.deformation,
-     msg.contact_stiffness, msg.film_stiffness, msg.lambda_ratio) = _float_fields(
-        np.array([r.angle, r.contact_force, r.film_thickness, r.deformation,
-                  r.contact_stiffness, r.film_stiffness, r.lambda_ratio], dtype=np.float64))
+     msg.contact_stiffness, msg.film_stiffness, msg.lambda_ratio) = [
+        to_float_array(x) for x in (r.angle, r.contact_force, r.film_thickness,
+                                    r.deformation, r.contact_stiffness, r.film_stiffness,
+                                    r.lambda_ratio)]
     return msg
 
 

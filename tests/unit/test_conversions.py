@@ -1,0 +1,51 @@
+"""The bearing exchange's ROS message conversions (tribo_common.ros.conversions):
+float64 values cross bit for bit, every field into its own message field."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from rclpy.serialization import deserialize_message, serialize_message
+from tribo_interfaces.msg import BearingForces
+
+from tribo_common.bearing_exchange import BearingForcesSample, RollerStatesSample
+from tribo_common.ros.conversions import forces_from_msg, forces_to_msg
+
+ROLLER_FIELDS = ("angle", "contact_force", "film_thickness", "deformation",
+                 "contact_stiffness", "film_stiffness", "lambda_ratio")
+
+
+def _sample(rng: np.random.Generator, n: int = 2, z: int = 5) -> BearingForcesSample:
+    # every field its own values (a field sent into another one's slot shows), and
+    # values whose last bits matter (no float32 or text round trip survives them)
+    rollers = [RollerStatesSample(i, *(rng.standard_normal(z) * 10.0 ** k
+                                       for k, _ in enumerate(ROLLER_FIELDS)))
+               for i in range(n)]
+    return BearingForcesSample(
+        step=12, status=0, message="", force=rng.standard_normal((n, 2)),
+        stiffness=rng.standard_normal((n, 2, 2)), damping=rng.standard_normal((n, 2, 2)),
+        film_iterations=np.arange(n) + 3, film_converged=np.array([True, False][:n]),
+        min_film_thickness=rng.random(n) * 1e-6, max_contact_force=rng.random(n) * 1e3,
+        rollers=rollers, max_contact_force_gradient=rng.standard_normal((n, 3)))
+
+
+def test_forces_with_rollers_cross_the_message_bit_for_bit():
+    ref = _sample(np.random.default_rng(3))
+    msg = deserialize_message(serialize_message(forces_to_msg(ref)), BearingForces)
+    got = forces_from_msg(msg)
+    for field in ("force", "stiffness", "damping", "film_iterations", "film_converged",
+                  "min_film_thickness", "max_contact_force", "max_contact_force_gradient"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(ref, field), err_msg=field)
+    assert got.step == 12 and len(got.rollers) == 2
+    for mine, theirs in zip(got.rollers, ref.rollers):
+        assert mine.bearing_index == theirs.bearing_index
+        for field in ROLLER_FIELDS:
+            np.testing.assert_array_equal(getattr(mine, field), getattr(theirs, field),
+                                          err_msg=field)
+
+
+def test_a_reused_message_drops_the_rollers_of_an_earlier_answer():
+    rng = np.random.default_rng(4)
+    msg = forces_to_msg(_sample(rng))
+    plain = dataclasses.replace(_sample(rng), rollers=None)
+    assert forces_from_msg(forces_to_msg(plain, msg=msg)).rollers is None
