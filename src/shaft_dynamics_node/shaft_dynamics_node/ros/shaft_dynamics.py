@@ -455,17 +455,57 @@ class ShaftDynamicsMaster(Node):
         return 0                            # writes the result files from it
 
 
+#: Signals that asked this master to stop, in arrival order (``_raise_stop``).
+STOP_SIGNALS: list[int] = []
+
+
 def _raise_stop(signum, _frame):
     import signal
 
+    STOP_SIGNALS.append(signum)
     raise StopRequested(f"stopped by {signal.Signals(signum).name}")
+
+
+def ending_of(exc: BaseException, stop_signals: list[int] | None = None) -> tuple[str, int]:
+    """(outcome reason, exit code) of a run that ended with ``exc``.
+
+    A stop signal decides the ending even when its exception arrives disguised:
+    raised by the handler while rclpy's C++ executor was converting a callback's
+    argument, StopRequested surfaces as pybind11's ``RuntimeError: Unable to convert
+    call argument ...``, which would otherwise be reported as the master's own failure.
+
+    Examples
+    --------
+    >>> ending_of(RuntimeError("Unable to convert call argument '0'"), [2])
+    ('stopped by SIGINT', 130)
+    >>> ending_of(RuntimeError("boom"), [])[1]
+    1
+    """
+    import signal
+
+    from tribo_common.ros.executor import describe_exception
+
+    stop_signals = STOP_SIGNALS if stop_signals is None else stop_signals
+    if isinstance(exc, ForeignEndpoint):
+        return f"foreign endpoint: {exc}", EXIT_FOREIGN
+    if isinstance(exc, PeerTimeout):
+        return str(exc), EXIT_PEER_TIMEOUT
+    if isinstance(exc, PeerError):
+        return str(exc), EXIT_PEER_ERROR
+    if isinstance(exc, StopRequested):
+        return str(exc), 130
+    if stop_signals:
+        return f"stopped by {signal.Signals(stop_signals[0]).name}", 130
+    if isinstance(exc, (KeyboardInterrupt, ExternalShutdownException)):
+        return "stopped (shutdown)", 130
+    return f"shaft_dynamics failed: {describe_exception(exc)}", EXIT_INTERNAL
 
 
 def main(args=None):
     import signal
 
     from rclpy.signals import SignalHandlerOptions
-    from tribo_common.ros.executor import describe_exception, wants_help
+    from tribo_common.ros.executor import wants_help
 
     if wants_help(args):
         print(__doc__)
@@ -487,24 +527,9 @@ def main(args=None):
     rc = 0
     try:
         rc = node.run(executor)
-    except ForeignEndpoint as exc:
-        _fail(node, f"foreign endpoint: {exc}")
-        rc = EXIT_FOREIGN
-    except PeerTimeout as exc:
-        _fail(node, str(exc))
-        rc = EXIT_PEER_TIMEOUT
-    except PeerError as exc:
-        _fail(node, str(exc))
-        rc = EXIT_PEER_ERROR
-    except StopRequested as exc:
-        _fail(node, str(exc))
-        rc = 130
-    except (KeyboardInterrupt, ExternalShutdownException):
-        _fail(node, "stopped (shutdown)")
-        rc = 130
-    except Exception as exc:  # noqa: BLE001 - the master's own failure, named
-        _fail(node, f"shaft_dynamics failed: {describe_exception(exc)}")
-        rc = EXIT_INTERNAL
+    except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - every ending, named
+        reason, rc = ending_of(exc)
+        _fail(node, reason)
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)   # shutting down: finish it
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
