@@ -22,8 +22,8 @@ shaft angle: k_a (sin theta, cos theta) and k_a (1 - D/d_m)/2 (y cos theta - z s
 at j* (what the master extrapolates the reported maximum contact force with between
 exchanges, docs/design/communication_step.md 16.1). ``film_iterations`` is the largest Newton count over the
 rollers, ``converged`` is 1.0 when every roller met the tolerance. The kernel
-does not allocate and does not validate: :class:`.bearing.BearingModel` does
-(with :mod:`.kinematics_input`).
+does not validate: :class:`.bearing.BearingModel` does (with
+:mod:`.kinematics_input`); it allocates one small scratch table per call (below).
 ``kernel_slice_x`` (slice centres) is part of the contract for a future tilt
 degree of freedom; at zero tilt the race force does not depend on it.
 
@@ -52,6 +52,17 @@ dP/d(adot) = f_damp k_a (zero where P is clipped), so
 derivatives of what the kernel returns, checked against central differences in
 the tests (kinks only where a slice or roller separates, where the film law is
 capped by the ``separate`` rule, or where P is clipped).
+
+Two passes (``evaluate_bearing``): first the film-load solution of every roller
+(``solve_film_load``, into a (Z, N_SOLUTION) scratch table), then the roller forces,
+their derivatives and the sums (``roller_force``), in roller order. The arithmetic of
+every roller is that of :func:`roller_state`, so the results are bit for bit those of
+one pass; but the solves, independent of each other and no longer interleaved with
+the accumulation, overlap in the processor from one roller to the next: measured in
+one process against the one-pass kernel, interleaved, best of 7 over the benchmark's
+40,000 states (benchmarks/bench_bearing.py trajectory), 2.78 -> 2.51 us per bearing
+for the preset, 4.49 -> 4.30 us with Gupta + Chevalier, crowned and exact-Lundberg
+variants within 1 % (docs/design/film_corrections.md 18.5).
 
 Compilation: ``njit(cache=True, error_model="numpy")`` throughout (no Python
 exception checks on divisions; the denominators are nonzero on every path, and
@@ -124,6 +135,16 @@ def roller_state(a: float, adot: float, ctx, p: np.ndarray, crown: np.ndarray):
     """
     s = 0.5 * a - p[P_CLEARANCE]
     q, delta, h, k, dk, h1, h2, it, conv = solve_film_load(s, ctx, p, crown)
+    return roller_force(q, delta, h, k, dk, h1, h2, it, conv, adot, p)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def roller_force(q: float, delta: float, h: float, k: float, dk: float, h1: float,
+                 h2: float, it: int, conv: bool, adot: float, p: np.ndarray):
+    """:func:`roller_state` from the roller's film-load solution (``solve_film_load``'s
+    outputs: Q, delta, h, K_c, dK_c, h', h'', iterations, converged) and the approach
+    rate ``adot`` (m/s): the film-feedback derivative k_a, the damping force and the
+    roller force P with its derivatives (the same returns as :func:`roller_state`)."""
     inv_den = 1.0 / (1.0 - k * h1)      # 1 - K_c h' >= 1: h decreases with Q
     dd = 0.5 * inv_den                  # d delta/da
     ka = k * dd                         # dQ/da with the film feedback
@@ -133,6 +154,20 @@ def roller_state(a: float, adot: float, ctx, p: np.ndarray, crown: np.ndarray):
     if force > 0.0:
         return force, ka + dfd_a, dfd_adot, q, delta, h, k, ka, it, conv
     return 0.0, 0.0, 0.0, q, delta, h, k, ka, it, conv
+
+
+#: Entries of one roller's film-load solution kept between the passes of
+#: :func:`evaluate_bearing`: Q, delta, h, K_c, dK_c, h', h'', iterations, converged.
+N_SOLUTION = 9
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _roller_trig(j: int, cph: float, sph: float, p: np.ndarray) -> tuple[float, float]:
+    """cos and sin of theta_j from those of the cage term phi and the roller's fixed
+    angle (the kernel parameters' table): the angle-sum formulas."""
+    c0 = p[P_TRIG + 2 * j]
+    s0 = p[P_TRIG + 2 * j + 1]
+    return cph * c0 - sph * s0, sph * c0 + cph * s0
 
 
 @njit(cache=True, error_model="numpy")
@@ -163,15 +198,29 @@ def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
     gq_y = 0.0                          # dQ/d(y, z, angle) of the most loaded roller
     gq_z = 0.0
     gq_a = 0.0
+    # pass 1: the rollers' film-load solutions, independent of each other; in a loop of
+    # their own the processor overlaps consecutive rollers' iterations (module notes)
+    sol = np.empty((nz, N_SOLUTION))
     for j in range(nz):
-        c0 = p[P_TRIG + 2 * j]
-        s0 = p[P_TRIG + 2 * j + 1]
-        ct = cph * c0 - sph * s0        # cos(theta_j)
-        st = sph * c0 + cph * s0        # sin(theta_j)
-        a = z * ct + y * st
+        ct, st = _roller_trig(j, cph, sph, p)
+        q, delta, h, k, dk, h1, h2, it, conv = solve_film_load(
+            0.5 * (z * ct + y * st) - p[P_CLEARANCE], ctx, p, crown)
+        sol[j, 0] = q
+        sol[j, 1] = delta
+        sol[j, 2] = h
+        sol[j, 3] = k
+        sol[j, 4] = dk
+        sol[j, 5] = h1
+        sol[j, 6] = h2
+        sol[j, 7] = it
+        sol[j, 8] = 1.0 if conv else 0.0
+    # pass 2: roller forces, their derivatives and the sums, in roller order
+    for j in range(nz):
+        ct, st = _roller_trig(j, cph, sph, p)
         adot = zdot * ct + ydot * st
-        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_state(
-            a, adot, ctx, p, crown)
+        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_force(
+            sol[j, 0], sol[j, 1], sol[j, 2], sol[j, 3], sol[j, 4], sol[j, 5], sol[j, 6],
+            int(sol[j, 7]), sol[j, 8] == 1.0, adot, p)
         fy -= force * st
         fz -= force * ct
         kyy += dfa * st * st

@@ -3,13 +3,20 @@ separation, damping, and the provider interface (compute / roller_states)."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+from numba import njit
 
+import tribo_bearing_node
 from tribo_bearing_node.bearing import BearingModel
+from tribo_bearing_node.film_load import film_context
+from tribo_bearing_node.kernel_layout import P_CAGE_RATIO, P_THETA0, P_TRIG, P_Z
 from tribo_bearing_node.race_force import (OUT_LENGTH, R_ANGLE, R_DELTA, R_H, R_KA, R_KC, R_KEHL,
-                                          R_LAMBDA, R_P, R_Q, evaluate_bearing)
+                                          R_LAMBDA, R_P, R_Q, evaluate_bearing,
+                                          roller_state)
+from tribo_common.numba_cache import invalidate_if_changed
 from tribo_common.bearing_exchange import (STATUS_NOT_CONVERGED, STATUS_OK,
                                           BearingKinematicsSample)
 
@@ -333,3 +340,51 @@ def test_model_and_index_are_validated(params):
         model.roller_states(_kin(), 2)
     with pytest.raises(ValueError, match="y = \\[\\]"):
         model.compute(_kin(0))
+
+
+@njit(cache=True, error_model="numpy")
+def _one_pass(y, z, ydot, zdot, speed, angle, p, crown, out):
+    """Reference: the race force and tangents summed in one pass of roller_state per
+    roller (the kernel before its two-pass form), the sums in roller order."""
+    ctx = film_context(p, speed)
+    phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
+    cph, sph = math.cos(phi), math.sin(phi)
+    acc = np.zeros(8)
+    for j in range(int(p[P_Z])):
+        c0, s0 = p[P_TRIG + 2 * j], p[P_TRIG + 2 * j + 1]
+        ct = cph * c0 - sph * s0
+        st = sph * c0 + cph * s0
+        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_state(
+            z * ct + y * st, zdot * ct + ydot * st, ctx, p, crown)
+        acc[0] -= force * st
+        acc[1] -= force * ct
+        acc[2] += dfa * st * st
+        acc[3] += dfa * st * ct
+        acc[4] += dfa * ct * ct
+        acc[5] += dfad * st * st
+        acc[6] += dfad * st * ct
+        acc[7] += dfad * ct * ct
+    out[:] = [acc[0], acc[1], acc[2], acc[3], acc[3], acc[4], acc[5], acc[6], acc[6], acc[7]]
+
+
+# it inlines the package's kernels: rebuild its cache when they change (numba_cache rule 2)
+invalidate_if_changed(_one_pass, sorted(Path(tribo_bearing_node.__file__).parent.glob("*.py")))
+
+
+@pytest.mark.parametrize("kind, sections", [
+    ("lubricated", {}),
+    ("dry", {}),
+    ("lubricated", {"lubricant": {"thermal": "gupta", "starvation": "chevalier"}}),
+    ("lubricated", {"contact": {"crown": "circular", "crown_drop": 5e-6,
+                                "load_deflection": "lundberg"}}),
+])
+def test_two_pass_kernel_equals_one_pass_of_roller_state(make_model, kind, sections):
+    model = make_model(kind, **sections)
+    p, crown = model.kernel_params, model.kernel_crown
+    for y, z, yd, zd, angle in [(1e-6, 3e-6, 0.01, -0.02, 0.3), (-2e-6, 4e-6, 0.0, 0.05, 1.7),
+                                (0.0, 0.0, 0.0, 0.0, 0.0)]:
+        out = np.empty(OUT_LENGTH)
+        evaluate_bearing(y, z, yd, zd, W, angle, p, crown, model.kernel_slice_x, out)
+        ref = np.empty(10)
+        _one_pass(y, z, yd, zd, W, angle, p, crown, ref)
+        assert np.array_equal(out[:10], ref), (out[:10], ref)
