@@ -379,7 +379,8 @@ class CoSimDriver:
     def warm_up_exchange(self) -> None:
         """Load (or compile) the communication-step kernels with this run's array types,
         changing nothing (the ROS master calls it before it announces ready)."""
-        from .exchange import kernel_exchange_due, kernel_exchange_store, kernel_extrapolate
+        from .exchange import (kernel_contact_force_store_all, kernel_exchange_due,
+                               kernel_exchange_store, kernel_extrapolate)
         from .fused import run_extrapolated
 
         xch = self.exchange_state()
@@ -391,6 +392,7 @@ class CoSimDriver:
         kernel_exchange_store(0, z, z, z, 0.0, xch.xs.copy(), xch.xi.copy(), xch.masks.copy(),
                               xch.kernel_params)
         kernel_extrapolate(xch.xs, K, C, z, z, F)
+        kernel_contact_force_store_all(xch.xq.copy(), np.zeros(nb), np.zeros((nb, 3)), 0.0)
         if xch.every == 1:
             return
         integ, o = self.integrator, self.integrator.ops

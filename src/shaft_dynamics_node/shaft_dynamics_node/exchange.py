@@ -177,6 +177,15 @@ def kernel_contact_force_store(xq: np.ndarray, b: int, qmax: float, dq_dy: float
 
 
 @njit(cache=True)
+def kernel_contact_force_store_all(xq: np.ndarray, qmax: np.ndarray, grad: np.ndarray,
+                                   angle: float) -> None:
+    """:func:`kernel_contact_force_store` of every bearing: largest contact forces
+    ``qmax`` (n_b,), N, their gradients ``grad`` (n_b, 3), shaft angle, rad."""
+    for b in range(xq.shape[0]):
+        kernel_contact_force_store(xq, b, qmax[b], grad[b, 0], grad[b, 1], grad[b, 2], angle)
+
+
+@njit(cache=True)
 def kernel_extrapolate_contact_force(xq: np.ndarray, xs: np.ndarray, qe: np.ndarray,
                                      angle: float, film: np.ndarray) -> None:
     """film[b, 3] = (E2): the largest contact force at the evaluation point (qe, m;
@@ -235,6 +244,7 @@ class ExchangeState:
         self.xp = np.array([float(tolerance)])
         self.masks = np.zeros(n_bearings, dtype=np.int64)
         self.xq = np.zeros((n_bearings, N_XQ))
+        self._no_gradient = np.zeros((n_bearings, 3))   # a bearing answer without one
         self.kernel_params = np.ascontiguousarray(kernel_params, dtype=np.float64)
         self.roller_decimation = int(roller_decimation)
         self.last: BearingForcesSample | None = None
@@ -279,11 +289,13 @@ class ExchangeState:
         F = np.ascontiguousarray(forces.force, dtype=np.float64).reshape(-1)
         kernel_exchange_store(n1, F, qe, ve, angle, self.xs, self.xi, self.masks,
                               self.kernel_params)
-        # kernel_contact_force_store for every bearing at once (the same values)
-        xq, g = self.xq, forces.max_contact_force_gradient
-        xq[:, XQ_Q] = forces.max_contact_force
-        xq[:, XQ_DY:XQ_DA + 1] = 0.0 if g is None else np.reshape(g, (-1, 3))
-        xq[:, XQ_ANGLE] = angle
+        g = forces.max_contact_force_gradient
+        nb = self.xq.shape[0]
+        grad = self._no_gradient if g is None else np.ascontiguousarray(
+            g, dtype=np.float64).reshape(nb, 3)
+        kernel_contact_force_store_all(
+            self.xq, np.ascontiguousarray(forces.max_contact_force, dtype=np.float64), grad,
+            float(angle))
         self.last = forces
 
     def mark_lockstep(self, n1: int, forces: BearingForcesSample) -> None:

@@ -282,10 +282,7 @@ def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
     sph = math.sin(phi)
     rough = p[P_ROUGHNESS]
     for j in range(nz):
-        c0 = p[P_TRIG + 2 * j]
-        s0 = p[P_TRIG + 2 * j + 1]
-        ct = cph * c0 - sph * s0
-        st = sph * c0 + cph * s0
+        ct, st = _roller_trig(j, cph, sph, p)
         a = z * ct + y * st
         adot = zdot * ct + ydot * st
         force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_state(
