@@ -64,8 +64,17 @@ Film corrections (docs/design/film_corrections.md)
 --------------------------------------------------
 ``lubricant.thermal = murch_wilson`` only rescales A (load independent): the
 iteration above is unchanged. ``gupta`` (Hertz-pressure term) and
-``lubricant.starvation = chevalier`` make h(Q) = A Q^-0.1 phi(Q) load dependent:
-the same bracketed Newton-Halley iteration then runs on the corrected law
+``lubricant.starvation = chevalier`` make h(Q) = A Q^-0.1 phi(Q) load dependent.
+For a uniform-crown power-fit roller in the load zone (the preset's rollers) with the
+default starvation exponent 2 (or flooded), the corrected law is rational in
+z = Q^0.1, h = A g/sqrt(z^2 + k_oil g^2) (:func:`rational_film_law`), and the
+solve iterates in u = ln z (:func:`_solve_rational_law`): one exp, one log and one
+square root per evaluation, Householder's third-order steps from the flooded start
+(quartic convergence), so two evaluations per roller where the Halley iteration in
+ln h below needs two to three, each dearer (docs/design/film_corrections.md 18.6).
+Elsewhere (crowned or Lundberg rollers, rollers outside the load zone, other
+starvation exponents) the same bracketed Newton-Halley iteration runs on the
+corrected law
 (:func:`corrected_film_log_lnq`: ln h, n = d ln h/d ln Q, dn/d ln Q from ln Q; with the
 default starvation exponent 2 both corrections share one exp and one log;
 :func:`corrected_film_log` is the reference form), in its own loop
@@ -117,6 +126,10 @@ _SIG_HI = 32.0
 _SIG_STEP = 1.0 / 32.0
 #: Newton steps are limited to this change of v = ln(delta - b).
 MAX_STEP = 20.0
+#: 1/m = 1/(0.1 * 1.11): d ln d/d ln Q^0.1 on the power fit, Q^0.1 = k^0.1 d^m.
+INV_GUESS_M = 1.0 / GUESS_M
+#: Largest step of u = ln Q^0.1 in :func:`_solve_rational_law` (a factor e^20 in Q).
+MAX_STEP_U = 2.0
 #: Below this roller load a film-held roller is reported separated (underflow guard), N.
 TINY_LOAD = 1.0e-250
 
@@ -310,8 +323,9 @@ def film_context(p: np.ndarray, speed: float):
         gamma = 2, :func:`corrected_film_log_lnq`), else 0.
     z_scale : float
         k^0.1 delta_0^m, N^0.1: Q^0.1 = z_scale x^m on the flooded start of a
-        uniform-crown power-fit roller (:func:`_flooded_start_step`); corrected law
-        with gamma = 2 only, else 0.
+        uniform-crown power-fit roller (:func:`_flooded_start_step`,
+        :func:`_solve_rational_law`); corrected law with gamma = 2 or flooded only,
+        else 0.
     """
     a = film_coefficient_at(p, speed)
     if a <= 0.0:
@@ -347,7 +361,7 @@ def film_context(p: np.ndarray, speed: float):
             lnh, n, dn = corrected_film_log_lnq(math.log(p[P_CUTOFF_LOAD]), ln_a, cg,
                                                 ln_h_oil, gamma, k_oil)
             h_max = math.exp(lnh)
-        if gamma == 2.0:
+        if gamma == 2.0 or gamma == 0.0:
             z_scale = math.exp(-DT_EXP_W * p[P_LN_KFLAT] + GUESS_M * ln_scale)
     return (a, ln_a, ln_scale, math.exp(-ln_scale), h_max, corrected, cg, ln_h_oil, gamma,
             k_oil, z_scale)
@@ -451,12 +465,13 @@ def _eval_corrected(v, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _limited(step):
-    """``step`` limited to +-MAX_STEP (the iteration's largest move in ln h or ln d)."""
-    if step > MAX_STEP:
-        return MAX_STEP
-    if step < -MAX_STEP:
-        return -MAX_STEP
+def _limited(step, limit):
+    """``step`` limited to +-``limit`` (the iteration's largest move: MAX_STEP in ln h or
+    ln d, MAX_STEP_U in ln Q^0.1)."""
+    if step > limit:
+        return limit
+    if step < -limit:
+        return -limit
     return step
 
 
@@ -467,7 +482,7 @@ def _halley_step(r, dr, d2r):
     corr = 1.0 + 0.5 * step * d2r / dr
     if corr > 0.5 and corr < 2.0:
         step /= corr
-    return _limited(step)
+    return _limited(step, MAX_STEP)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -480,7 +495,7 @@ def _halley_step_one_division(r, dr, d2r):
         step = -2.0 * r * dr / den
     else:
         step = -r / dr
-    return _limited(step)
+    return _limited(step, MAX_STEP)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -594,6 +609,203 @@ def _solve_corrected(v, v_lo, v_hi, b, s, fast, c0, ln_kflat, crown, profile, la
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def rational_film_law(z: float, film_coef: float, cg: float,
+                      k_oil: float) -> tuple[float, float, float, float]:
+    """Corrected film law in z = Q^0.1 (starvation exponent 2, or flooded) and the first
+    three derivatives of ln h with respect to u = ln z
+    (docs/design/film_corrections.md 18.6).
+
+    With z = Q^0.1 the law of :func:`corrected_film_log_lnq` is rational up to one
+    square root:
+
+        h = A g / sqrt(E),   g = 1 - cg z^5,   E = z^2 + k_oil g^2
+
+    (A: film coefficient with the load-independent thermal factor; g: the Gupta
+    numerator, held at ``GUPTA_NUMERATOR_FLOOR`` below it, 1 without; k_oil =
+    (A/h_oil)^2, 0 flooded). With w = cg z^5 (dw/du = 5 w) and primes for d/du:
+    (ln g)' = -5 w/g, (ln g)'' = -25 w/g^2, (ln g)''' = -125 w (1 + w)/g^3;
+    E'/E = (2 z^2 - 10 k_oil g w)/E, E''/E = (4 z^2 - 50 k_oil w (g - w))/E,
+    E'''/E = (8 z^2 - 250 k_oil w (g - 3 w))/E; ln h = ln A + ln g - (ln E)/2.
+
+    Parameters
+    ----------
+    z : float
+        Q^0.1, N^0.1.
+    film_coef, cg, k_oil : float
+        A (m N^0.1), the Gupta coefficient (N^-0.5) and (A/h_oil)^2 (N^0.2) of
+        :func:`film_context`.
+
+    Returns
+    -------
+    h : float
+        Film thickness, m.
+    a, b, c : float
+        d ln h/du, d2 ln h/du2, d3 ln h/du3, 1 (u = ln z; n = d ln h/d ln Q = a/10,
+        dn/d ln Q = b/100).
+
+    Examples
+    --------
+    Isothermal and flooded, h = A/z:
+
+    >>> rational_film_law(2.0, 3.0, 0.0, 0.0)
+    (1.5, -1.0, 0.0, 0.0)
+    """
+    z2 = z * z
+    g = 1.0
+    w = 0.0
+    lg1 = 0.0
+    lg2 = 0.0
+    lg3 = 0.0
+    if cg > 0.0:
+        w = cg * (z2 * z2 * z)
+        g = 1.0 - w
+        if g < GUPTA_NUMERATOR_FLOOR:
+            g = GUPTA_NUMERATOR_FLOOR          # held: no load dependence left in g
+            w = 0.0
+        else:
+            inv_g = 1.0 / g
+            wg = w * inv_g
+            lg1 = -5.0 * wg
+            lg2 = -25.0 * wg * inv_g
+            lg3 = -125.0 * wg * (1.0 + w) * inv_g * inv_g
+    kw = k_oil * w
+    e0 = z2 + k_oil * g * g
+    inv_e = 1.0 / e0
+    e1 = (2.0 * z2 - 10.0 * kw * g) * inv_e
+    e2 = (4.0 * z2 - 50.0 * kw * (g - w)) * inv_e
+    e3 = (8.0 * z2 - 250.0 * kw * (g - 3.0 * w)) * inv_e
+    h = film_coef * g / math.sqrt(e0)
+    a = lg1 - 0.5 * e1
+    b = lg2 - 0.5 * (e2 - e1 * e1)
+    c = lg3 - 0.5 * (e3 - 3.0 * e2 * e1 + 2.0 * e1 * e1 * e1)
+    return h, a, b, c
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rational_residual(z: float, lnd: float, sc: float, film_coef: float, cg: float,
+                      k_oil: float):
+    """Residual of the film-load coupling in u = ln z, z = Q^0.1, and its first three
+    derivatives, for a uniform-crown power-fit roller in the load zone
+    (:func:`_solve_rational_law`, docs/design/film_corrections.md 18.6).
+
+    R(u) = ln d - ln(sc + h(z)) with ``lnd`` = ln d = (u - 0.1 ln k)/m the contact
+    law's d = delta - c0 at the load Q = z^10 and h(z) of :func:`rational_film_law`
+    (a, b, c its derivatives); with rho = h/(sc + h):
+    R' = 1/m - rho a, R'' = -rho (a^2 (1 - rho) + b),
+    R''' = -rho (a (1 - rho)(a^2 (1 - 2 rho) + b) + 2 a b (1 - rho) + c).
+
+    Returns
+    -------
+    r, r1, r2, r3 : float
+        R and its derivatives in u, 1.
+    h : float
+        Film of the law at z, m.
+    a, b : float
+        d ln h/du and d2 ln h/du2 of the law at z.
+    """
+    h, a, b, c = rational_film_law(z, film_coef, cg, k_oil)
+    dd = sc + h
+    rho = h / dd
+    om = 1.0 - rho
+    r = lnd - math.log(dd)
+    r1 = INV_GUESS_M - rho * a
+    r2 = -rho * (a * a * om + b)
+    r3 = -rho * (a * om * (a * a * (1.0 - 2.0 * rho) + b) + 2.0 * a * b * om + c)
+    return r, r1, r2, r3, h, a, b
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _householder_step(r: float, r1: float, r2: float, r3: float) -> float:
+    """Householder's third-order step for r(u) = 0 (quartic convergence),
+    -r (6 r'^2 - 3 r r'') / (6 r'^3 - 6 r r' r'' + r^2 r'''); Newton's -r/r' where that
+    is not finite or larger than ``MAX_STEP_U``, limited to +-MAX_STEP_U."""
+    step = -r * (6.0 * r1 * r1 - 3.0 * r * r2) / (
+        6.0 * r1 * r1 * r1 - 6.0 * r * r1 * r2 + r * r * r3)
+    if abs(step) <= MAX_STEP_U:            # False for NaN
+        return step
+    return _limited(-r / r1, MAX_STEP_U)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _solve_rational_law(s, sc, lx, ln_scale, z_scale, film_coef, cg, k_oil, tol,
+                        max_iter):
+    """Film-load solve of a uniform-crown power-fit roller in the load zone with the
+    rational corrected law (:func:`rational_film_law`: starvation exponent 2 or
+    flooded), iterated in u = ln z, z = Q^0.1 (docs/design/film_corrections.md 18.6).
+
+    Residual (:func:`rational_residual`), with d = delta - c0 (``sc`` = s - c0 >= 0)
+    and the contact law Q = k d^1.11, i.e. ln d = (u - 0.1 ln k)/m:
+    R(u) = ln d(u) - ln(sc + h(z)). R' >= 1/m > 0 (a < 0: the film decreases with load), so the
+    root is unique; the iteration is bracketed (bisection in u when a step leaves the
+    bracket). Each evaluation costs one exp (z), one log and one square root.
+    Start: the flooded start (the universal solution, ln d = ln delta_0 + ln x,
+    z = z_scale x^m: one exp, consistent with ln d to round-off). Steps:
+    :func:`_householder_step` (quartic convergence: the start, off by the correction
+    itself, is within about 1e-5 in u after one step, so two evaluations suffice).
+    Stop: the first step with (L du)^2 <= tol, L = max(10, |a|) (du in ln Q or in
+    ln h, whichever is larger): the root then lies O(du^4) <= O(tol^2) from u + du,
+    and the step is applied with e^du to third order (error du^4/24) and the law
+    evaluated at the new z (no exp/log), so h and Q = z^10 satisfy the film law
+    exactly and the contact law to O(tol^2). Returns the outputs of
+    :func:`solve_film_load` (iterations = Householder steps).
+    """
+    z0 = z_scale * math.exp(GUESS_M * lx)
+    lnd0 = ln_scale + lx
+    z = z0
+    lnd = lnd0
+    t = 0.0                                 # u - u_start
+    t_lo = -math.inf
+    t_hi = math.inf
+    it = 0
+    conv = False
+    h = 0.0
+    a = 0.0
+    b = 0.0
+    while it < max_iter:
+        r, r1, r2, r3, h, a, b = rational_residual(z, lnd, sc, film_coef, cg, k_oil)
+        if r < 0.0:
+            t_lo = t
+        elif r > 0.0:
+            t_hi = t
+        else:
+            conv = True
+            break
+        du = _householder_step(r, r1, r2, r3)
+        it += 1
+        lstep = max(10.0, abs(a)) * abs(du)
+        if lstep * lstep <= tol:
+            conv = True
+            z *= 1.0 + du * (1.0 + du * (0.5 + du * (1.0 / 6.0)))
+            break
+        t_new = t + du
+        if (t_new <= t_lo or t_new >= t_hi) and t_lo > -math.inf and t_hi < math.inf:
+            t_new = 0.5 * (t_lo + t_hi)
+            z = z0 * math.exp(t_new)
+            lnd = lnd0 + INV_GUESS_M * t_new
+        else:
+            z *= math.exp(du)
+            lnd += INV_GUESS_M * du
+        t = t_new
+    if it > 0:
+        # the state at the last z: after the accepted step, or where the cap left it
+        h, a, b, c = rational_film_law(z, film_coef, cg, k_oil)
+    d = sc + h
+    z2 = z * z
+    z4 = z2 * z2
+    q = z4 * z4 * z2
+    if q < TINY_LOAD:
+        return 0.0, s + h, h, 0.0, 0.0, 0.0, 0.0, it, conv
+    inv_d = 1.0 / d
+    k = PF_EXPONENT * q * inv_d
+    dk = (PF_EXPONENT - 1.0) * k * inv_d
+    n = 0.1 * a
+    dn = 0.01 * b
+    h_q = h / q
+    # h' = n h/Q, h'' = (dn/d ln Q + n^2 - n) h/Q^2 of the corrected law
+    return q, s + h, h, k, dk, n * h_q, (dn + n * n - n) * h_q / q, it, conv
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def solve_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
     """Solve the film-load coupling of one roller (see module docstring).
 
@@ -668,6 +880,14 @@ def solve_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
     # start: the universal flat power-fit solution, crown by its mean drop
     c_mean = p[P_CROWN_MEAN]
     lx = universal_log_x((s - c_mean) * inv_scale)
+    tol = p[P_TOL]
+    max_iter = int(p[P_MAX_ITER])
+    fast = profile == PROFILE_UNIFORM and law == POWER_FIT
+    if (law_corrected and fast and s >= c_min and max_iter > 0
+            and (gamma == 2.0 or gamma == 0.0)):
+        # the rational law in z = Q^0.1, Householder steps in ln z (module doc)
+        return _solve_rational_law(s, s - crown[0], lx, ln_scale, z_scale, film_coef, cg,
+                                   k_oil, tol, max_iter)
     if s >= c_min:
         v = ln_scale - GUESS_M * lx          # ln h = ln(delta0 x^-m), no cancellation
     else:
@@ -679,9 +899,6 @@ def solve_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
             v = math.log(c_mean - c_min + math.exp(ln_gap))
         else:
             v = ln_gap
-    tol = p[P_TOL]
-    max_iter = int(p[P_MAX_ITER])
-    fast = profile == PROFILE_UNIFORM and law == POWER_FIT
     it0 = 0
     if law_corrected and fast and max_iter > 0 and v < v_hi:
         # the first step from the flooded start needs no contact evaluation (a start
