@@ -124,14 +124,11 @@ class BearingModel:
         n = arrays[0].shape[0]
         if not (isinstance(i, (int, np.integer)) and 0 <= i < n):
             raise ValueError(f"i = {i!r}: expected a bearing index 0 <= i < {n}")
-        return self._roller_states(int(i), *arrays)
-
-    def _roller_states(self, i, y, z, yd, zd, w, th) -> RollerStatesSample:
+        y, z, yd, zd, w, th = (float(x[i]) for x in arrays)
         tab = np.empty((self.roller_count, len(ROLLER_COLUMNS)))
-        evaluate_rollers(float(y[i]), float(z[i]), float(yd[i]), float(zd[i]),
-                         float(w[i]), float(th[i]), self.kernel_params, self.kernel_crown,
+        evaluate_rollers(y, z, yd, zd, w, th, self.kernel_params, self.kernel_crown,
                          self.kernel_slice_x, tab)
-        return _roller_sample(i, tab)
+        return _roller_sample(int(i), tab)
 
 
 def _roller_sample(i: int, tab: np.ndarray) -> RollerStatesSample:

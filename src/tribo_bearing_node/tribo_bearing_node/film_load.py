@@ -735,9 +735,9 @@ def _solve_rational_law(s, sc, lx, ln_scale, z_scale, film_coef, cg, k_oil, tol,
 
     Residual (:func:`rational_residual`), with d = delta - c0 (``sc`` = s - c0 >= 0)
     and the contact law Q = k d^1.11, i.e. ln d = (u - 0.1 ln k)/m:
-    R(u) = ln d(u) - ln(sc + h(z)). R' >= 1/m > 0 (a < 0: the film decreases with load), so the
-    root is unique; the iteration is bracketed (bisection in u when a step leaves the
-    bracket). Each evaluation costs one exp (z), one log and one square root.
+    R(u) = ln d(u) - ln(sc + h(z)). R' >= 1/m > 0 (a < 0: the film decreases with
+    load), so the root is unique; the iteration is bracketed (bisection in u when a step
+    leaves the bracket). Each evaluation costs one exp (z), one log and one square root.
     Start: the flooded start (the universal solution, ln d = ln delta_0 + ln x,
     z = z_scale x^m: one exp, consistent with ln d to round-off). Steps:
     :func:`_householder_step` (quartic convergence: the start, off by the correction
@@ -777,15 +777,12 @@ def _solve_rational_law(s, sc, lx, ln_scale, z_scale, film_coef, cg, k_oil, tol,
             conv = True
             z *= 1.0 + du * (1.0 + du * (0.5 + du * (1.0 / 6.0)))
             break
-        t_new = t + du
-        if (t_new <= t_lo or t_new >= t_hi) and t_lo > -math.inf and t_hi < math.inf:
-            t_new = 0.5 * (t_lo + t_hi)
-            z = z0 * math.exp(t_new)
-            lnd = lnd0 + INV_GUESS_M * t_new
-        else:
-            z *= math.exp(du)
-            lnd += INV_GUESS_M * du
-        t = t_new
+        t += du
+        if (t <= t_lo or t >= t_hi) and t_lo > -math.inf and t_hi < math.inf:
+            t = 0.5 * (t_lo + t_hi)
+        # the state follows from t: z = Q^0.1 and the contact law's ln d
+        z = z0 * math.exp(t)
+        lnd = lnd0 + INV_GUESS_M * t
     if it > 0:
         # the state at the last z: after the accepted step, or where the cap left it
         h, a, b, c = rational_film_law(z, film_coef, cg, k_oil)
