@@ -8,7 +8,9 @@
   command per node, no launcher) give the in-process result; each node prints its
   usage for --help; a node started with no arguments runs on the preset;
 - at K = 10 an excitation node with another configuration, or one that stops
-  publishing, stops the master with a message naming the cause.
+  publishing, stops the master with a message naming the cause;
+- a recorder that cannot get ready (a bearing service without introspection offers
+  no service events) is explained: its log and the master's time-out name the topic.
 """
 from __future__ import annotations
 
@@ -205,3 +207,41 @@ def test_an_excitation_node_that_stops_publishing_is_reported_silent(start_proce
     assert master.proc.returncode == EXIT_PEER_TIMEOUT, err
     assert "excitation node went silent: no ExcitationState for step 50 on /by_hand_" in err, err
     assert "/excitation_state within 2.0 s" in err, err
+
+
+def test_a_recorder_left_waiting_is_explained(start_process, tmp_path):
+    """A bearing service with its introspection off offers no service events, so the
+    recorder never gets ready: the recorder's log names the topic without a publisher,
+    and the master's start-up time-out names it too, with the likely cause, instead of
+    only "the recorder's ready status not discovered"."""
+    import subprocess
+
+    from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_TIMEOUT
+    from tribosim.ros_run import namespace_args
+
+    params = tmp_path / "params.yaml"
+    subprocess.run([str(Path(sys.executable).parent / "tribosim"), "params", "--duration",
+                    "0.0005", "--out", str(params)], check=True, timeout=60)
+    ns = f"/rec_wait_{tmp_path.name[-12:].replace('-', '_')}"
+    ros = ["--ros-args", "--params-file", str(params), *namespace_args(ns)]
+    recorder = start_process([executable("recorder"), "--bag", str(tmp_path / "bag"),
+                              "--ros-args", *namespace_args(ns)])
+    bearing = start_process([executable("bearing_service"), *ros, "-p", "introspection:=off"])
+    excitation = start_process([executable("excitation"), *ros,
+                                "-p", "expected_subscribers:=2"])
+    bearing.wait_ready(status_topic(ns, "bearing_service"))
+    excitation.wait_ready(status_topic(ns, "excitation"))
+    # the other peers are up, so the master's 15 s go to the recorder's readiness alone
+    master = start_process([executable("shaft_dynamics"), *ros, "-p", "wait_for_recorder:=true",
+                            "-p", "startup_timeout:=15.0"])
+    master.proc.wait(timeout=120)
+    err = "\n".join(master.stderr_lines[-20:])
+    topic = f"{ns}/compute_bearing_forces/_service_event"
+    assert master.proc.returncode == EXIT_PEER_TIMEOUT, err
+    assert "the recorder's ready status not discovered within 15.0 s" in err, err
+    assert f"no publisher on {topic}" in err and "introspection" in err, err
+    assert any(f"no publisher yet on {topic}" in line for line in recorder.stderr_lines), \
+        recorder.stderr_lines[-10:]
+    # the recorder names only what is missing: its other topics have their publishers
+    line = next(ln for ln in recorder.stderr_lines if "no publisher yet on" in ln)
+    assert line.rstrip().endswith(f"no publisher yet on {topic}"), line

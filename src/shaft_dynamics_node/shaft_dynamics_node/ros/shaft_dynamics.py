@@ -84,6 +84,8 @@ FOREIGN_CHECK_STEPS = 2000
 #: ROS node name of the run's recorder (tribosim.nodes); its latched status is
 #: ``recorder/status`` in the run's namespace, the launcher's ``/recorder/status`` remapped.
 RECORDER_NODE = "recorder"
+#: The start-up condition of the recorder's readiness (waited for last).
+RECORDER_WAIT = "the recorder's ready status"
 
 #: What rmw reports as the node of an endpoint whose node information is not yet known.
 UNKNOWN_NODE_NAME = "_NODE_NAME_UNKNOWN_"
@@ -294,8 +296,7 @@ class ShaftDynamicsMaster(Node):
             conditions.append((f"{n_rec} roller-state subscribers",
                                lambda: self.roller_pub.get_subscription_count() >= n_rec))
         if self.wait_for_recorder:
-            conditions.append(("the recorder's ready status",
-                               lambda: self.peers_ready[RECORDER_NODE]))
+            conditions.append((RECORDER_WAIT, lambda: self.peers_ready[RECORDER_NODE]))
         deadline = time.monotonic() + self.startup_timeout
         for what, cond in conditions:
             ok = spin_until(executor, lambda c=cond: c() or self.peer_failure,
@@ -303,8 +304,25 @@ class ShaftDynamicsMaster(Node):
             if self.peer_failure:
                 raise PeerError(self.peer_failure)
             if not ok:
-                raise PeerTimeout(f"start-up: {what} not discovered within {self.startup_timeout} s")
+                detail = self._recorder_wait_detail() if what == RECORDER_WAIT else ""
+                raise PeerTimeout(f"start-up: {what} not discovered within "
+                                  f"{self.startup_timeout} s{detail}")
         self.check_foreign_endpoints()
+
+    def _recorder_wait_detail(self) -> str:
+        """Why the recorder may not be ready, for the start-up time-out's message: the
+        recorded topics this master knows of that have no publisher (the bearing's
+        service events are there only with its introspection on), else where to look."""
+        event_topic = f"{self.service_name}/_service_event"
+        missing = [t for t in (event_topic, self.kin_pub.topic_name, "/clock")
+                   if self.count_publishers(t) == 0]
+        if event_topic in missing:
+            return (f": no publisher on {event_topic}, which the recorder waits for (is "
+                    f"the bearing service's introspection off? recording needs "
+                    f"introspection:=contents)")
+        if missing:
+            return f": no publisher on {', '.join(missing)}, which the recorder waits for"
+        return ": the recorder's log names the topics it still waits for"
 
     def _own_endpoint_condition(self, param: str, default: str, what: str, matched,
                                 owns):

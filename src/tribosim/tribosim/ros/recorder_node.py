@@ -37,7 +37,9 @@ subscribes later still gets it); node ``recorder``, so :data:`STATUS_TOPIC` in t
 root namespace, ``<namespace>/recorder/status`` in a run's. The master waits for it
 (:func:`wait_until_recorder_ready`) before step 0. The status goes ``waiting`` ->
 ``ready`` -> ``stopping`` -> ``closed``. The ``READY`` line it also prints on stdout is
-for people reading the log; nothing depends on it.
+for people reading the log; nothing depends on it. While waiting, the log names the
+required topics that still have no publisher (after 10 s, then every 30 s), so a peer
+that never offers one (a bearing service with its introspection off) is named.
 "ready" means the recorder's readers have matched; a publisher's own side of the match
 can lag by a few milliseconds, so a master should also wait until each of its
 publishers has ``get_subscription_count() >= 1`` before publishing step 0.
@@ -186,6 +188,8 @@ class Recorder:
 
     DRAIN_MAX = 5.0   # s, longest drain after a stop request
     POLL_PERIOD = 0.1  # s, graph polling (publishers, QoS, readiness)
+    WAIT_LOG_FIRST = 10.0    # s of waiting before the log names the topics without publisher
+    WAIT_LOG_PERIOD = 30.0   # s between such lines
 
     def __init__(self, bag_dir, topics: list[TopicSpec], config_path=None, meta=None, *,
                  depth: int = 1000, chunk_size: int = 128 * 1024, compression: str = "zstd",
@@ -236,6 +240,8 @@ class Recorder:
         for t in topics:
             self._subscribe(t.name, None)
         self.ready = False
+        self.t_start = time.monotonic()
+        self._next_wait_log = self.t_start + self.WAIT_LOG_FIRST
         self.stop_reason: str | None = None
         self.stop_cause: str | None = None    # sent with a stop message, for the outcome
         self.last_message = time.monotonic()
@@ -320,8 +326,14 @@ class Recorder:
                     self._subscribe(topic, want)
             if topic in self.writer.topics:
                 self.writer.set_offered_qos(topic, list(self.offered[topic].values()))
-        if readiness and not self.ready and all(self.subs[t].get_publisher_count() >= 1
-                                  for t, spec in self.topics.items() if spec.required):
+        if not readiness or self.ready:
+            return
+        # as subscribed: a remapped name (a run's namespace) is the one the log names
+        missing = [self.subs[t].topic_name for t, spec in self.topics.items()
+                   if spec.required and self.subs[t].get_publisher_count() < 1]
+        if missing:
+            self._log_waiting(missing)
+        else:
             self.ready = True
             for topic in self.topics:     # channels now carry the publishers' QoS
                 if topic not in self.writer.topics and self.offered[topic]:
@@ -329,6 +341,18 @@ class Recorder:
             from tribo_common.ros.status import READY
             self._publish_status(READY)
             print("READY", file=self.out, flush=True)   # for people reading the log only
+
+    def _log_waiting(self, missing: list[str]) -> None:
+        """Say in the log which required topics still have no publisher: after
+        WAIT_LOG_FIRST s of waiting, then every WAIT_LOG_PERIOD s (a peer that never
+        offers one, e.g. a bearing service with its introspection off, is named)."""
+        now = time.monotonic()
+        if now < self._next_wait_log:
+            return
+        self._next_wait_log = now + self.WAIT_LOG_PERIOD
+        self.node.get_logger().warning(
+            f"not ready after {now - self.t_start:.0f} s: no publisher yet on "
+            f"{', '.join(missing)}")
 
     # -- the loop --------------------------------------------------------------------------
     def spin(self) -> None:
