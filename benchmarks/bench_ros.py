@@ -16,6 +16,9 @@ Prints all and the ratios (targets: K = 10 >= 8x the steps/s of K = 1 and
 >= 8,000 steps/s).
 
     .venv/bin/python benchmarks/bench_ros.py [--steps N] [--pings N] [--only-exchange]
+    .venv/bin/python benchmarks/bench_ros.py --components [--steps N] [--repeats N]
+
+``--components`` only: where a K = 10 exchange's extra time goes (see ``components``).
 """
 from __future__ import annotations
 
@@ -24,6 +27,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -70,9 +74,12 @@ def ping_rate(n: int) -> tuple[float, list[float]]:
     return len(lat) / sum(lat), sorted(lat)
 
 
-def lockstep(steps: int, every: int = 1) -> tuple[float, float, float]:
-    """(steps/s of the master's loop, start-up s, wall s) of a recorded ROS run with
-    communication step ``every``; the master's breakdown line goes to ``LAST_LOG``."""
+def lockstep(steps: int, every: int = 1, record: bool = True,
+             rollers: bool = True) -> tuple[float, float, float]:
+    """(steps/s of the master's loop, start-up s, wall s) of a ROS run (recorded unless
+    ``record`` is False) with communication step ``every``; ``rollers`` False asks for
+    no per-roller states after step 0 (``roller_decimation`` beyond the run); the
+    master's breakdown line goes to ``LAST_LOG``."""
     from tribosim.config import load_config
     from tribosim.ros_run import run_ros
 
@@ -80,12 +87,14 @@ def lockstep(steps: int, every: int = 1) -> tuple[float, float, float]:
     sim = cfg.simulation
     cfg.raw["simulation"] = {**cfg.raw["simulation"], "duration": steps * sim.time_step,
                              "exchange_every": every}
+    if not rollers:
+        cfg.raw["simulation"]["roller_decimation"] = steps + 1
     cfg = type(cfg)(cfg.raw, cfg.path)
     name = f"bench_ros_{os.getpid()}"
     cwd = os.getcwd()
     os.chdir(ROOT)
     try:
-        res = run_ros(cfg, run_name=name, record=True, quiet=True)
+        res = run_ros(cfg, run_name=name, record=record, quiet=True)
         log = (res.run_dir / "shaft_dynamics.log").read_text()
     finally:
         os.chdir(cwd)
@@ -145,6 +154,42 @@ def communication_step(steps: int, repeats: int) -> None:
           f"(target >= 8)")
 
 
+def components(steps: int, repeats: int) -> None:
+    """Where a K = 10 exchange's extra time goes, and what it means for the two targets.
+
+    Alternated runs (``repeats`` rounds): K = 1, K = 10, K = 10 without per-roller
+    states (``roller_decimation`` beyond the run) and K = 10 without recording. With
+    T1 = the time of one K = 1 exchange and T10 = that of one K = 10 exchange (10
+    steps), E = T10 - T1 is the extra work of an exchange with nine extrapolated steps
+    (those steps and, at ``roller_decimation`` 10, the roller states that every K = 10
+    exchange carries against one K = 1 exchange in ten). The ratio 10 T1 / T10 >= 8
+    needs E <= T1 / 4, and 8,000 steps/s at K = 10 needs T1 + E <= 1,250 us: both hold
+    only for 4 E <= T1 <= 1,250 us - E (docs/design/communication_step.md 16.8).
+    """
+    cases = {"K = 1": dict(every=1), "K = 10": dict(every=10),
+             "K = 10, no roller states": dict(every=10, rollers=False),
+             "K = 10, no recording": dict(every=10, record=False)}
+    per_exchange: dict[str, list[float]] = {c: [] for c in cases}
+    for _ in range(repeats):
+        for case, kw in cases.items():
+            rate = lockstep(steps, **kw)[0]
+            per_exchange[case].append(1e6 * kw["every"] / rate)
+            print(f"{case:26s}: {rate:8.0f} steps/s, {per_exchange[case][-1]:6.0f} us per "
+                  f"exchange", flush=True)
+    med = {c: statistics.median(v) for c, v in per_exchange.items()}
+    t1, t10 = med["K = 1"], med["K = 10"]
+    e = t10 - t1
+    print(f"medians over {repeats} rounds (run to run the same case moves by 10-30 % here):")
+    print(f"T1, one K = 1 exchange     : {t1:6.0f} us (rounds {min(per_exchange['K = 1']):.0f}-"
+          f"{max(per_exchange['K = 1']):.0f})")
+    print(f"T10, one K = 10 exchange   : {t10:6.0f} us; ratio 10 T1 / T10 = {10 * t1 / t10:.1f}")
+    print(f"E = T10 - T1               : {e:6.0f} us; of it the roller states "
+          f"{t10 - med['K = 10, no roller states']:.0f} us; recording's share of T10 "
+          f"{t10 - med['K = 10, no recording']:.0f} us")
+    print(f"both targets hold for      : {4 * e:.0f} us <= T1 <= {1250 - e:.0f} us "
+          f"(T1 here {t1:.0f} us)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=20000)
@@ -153,7 +198,13 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=2, help="K = 1 / K = 10 run pairs")
     ap.add_argument("--only-exchange", action="store_true",
                     help="only the communication-step lines (K = 1, K = 10)")
+    ap.add_argument("--components", action="store_true",
+                    help="only the decomposition of a K = 10 exchange's extra time "
+                         "(roller states, recording) and the targets' window")
     a = ap.parse_args()
+    if a.components:
+        components(a.steps, a.repeats)
+        return
     if a.only_exchange:
         communication_step(a.steps, a.repeats)
         return
