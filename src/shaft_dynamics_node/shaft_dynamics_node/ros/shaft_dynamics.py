@@ -310,18 +310,17 @@ class ShaftDynamicsMaster(Node):
         self.check_foreign_endpoints()
 
     def _recorder_wait_detail(self) -> str:
-        """Why the recorder may not be ready, for the start-up time-out's message: the
-        recorded topics this master knows of that have no publisher (the bearing's
-        service events are there only with its introspection on), else where to look."""
+        """Why the recorder may not be ready, for the start-up time-out's message.
+
+        Of the recorded topics, this master's own have their publisher and the
+        excitation's was waited for before; the bearing's service events exist only
+        with its introspection on, so they are the one to check; else the recorder's
+        log names what it waits for."""
         event_topic = f"{self.service_name}/_service_event"
-        missing = [t for t in (event_topic, self.kin_pub.topic_name, "/clock")
-                   if self.count_publishers(t) == 0]
-        if event_topic in missing:
+        if self.count_publishers(event_topic) == 0:
             return (f": no publisher on {event_topic}, which the recorder waits for (is "
                     f"the bearing service's introspection off? recording needs "
                     f"introspection:=contents)")
-        if missing:
-            return f": no publisher on {', '.join(missing)}, which the recorder waits for"
         return ": the recorder's log names the topics it still waits for"
 
     def _own_endpoint_condition(self, param: str, default: str, what: str, matched,
