@@ -141,20 +141,26 @@ def test_node_without_arguments_runs_on_the_preset(start_process):
                for line in proc.stderr_lines), proc.stderr_lines
 
 
-def _by_hand(start_process, tmp_path, duration: str, excitation_args: list[str] = (),
-             master_args: list[str] = ()):
-    """The README's recipe: ``tribosim params`` on the preset (K = 10) for ``duration``
-    s, then bearing, excitation (with ``excitation_args``) and master (with
-    ``master_args``) started by hand in a namespace of the test's own; returns the
-    master's process once it ended."""
+def _params_and_namespace(tmp_path, duration: str, prefix: str) -> tuple[Path, str]:
+    """``tribosim params`` on the preset for ``duration`` s, written into ``tmp_path``,
+    and a namespace of the test's own (``/<prefix>_<test>``)."""
     import subprocess
 
     params = tmp_path / "params.yaml"
     tribosim = str(Path(sys.executable).parent / "tribosim")
     subprocess.run([tribosim, "params", "--duration", duration, "--out", str(params)],
                    check=True, timeout=60)
+    return params, f"/{prefix}_{tmp_path.name[-12:].replace('-', '_')}"
+
+
+def _by_hand(start_process, tmp_path, duration: str, excitation_args: list[str] = (),
+             master_args: list[str] = ()):
+    """The README's recipe: ``tribosim params`` on the preset (K = 10) for ``duration``
+    s, then bearing, excitation (with ``excitation_args``) and master (with
+    ``master_args``) started by hand in a namespace of the test's own; returns the
+    master's process once it ended."""
+    params, ns = _params_and_namespace(tmp_path, duration, "by_hand")
     assert "exchange_every: 10" in params.read_text()      # the preset's K
-    ns = f"/by_hand_{tmp_path.name[-12:].replace('-', '_')}"
     ros = ["--ros-args", "--params-file", str(params), "-r", f"__ns:={ns}"]
     start_process([executable("bearing_service"), *ros])
     start_process([executable("excitation"), *ros, *excitation_args])
@@ -214,15 +220,10 @@ def test_a_recorder_left_waiting_is_explained(start_process, tmp_path):
     recorder never gets ready: the recorder's log names the topic without a publisher,
     and the master's start-up time-out names it too, with the likely cause, instead of
     only "the recorder's ready status not discovered"."""
-    import subprocess
-
     from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_TIMEOUT
     from tribosim.ros_run import namespace_args
 
-    params = tmp_path / "params.yaml"
-    subprocess.run([str(Path(sys.executable).parent / "tribosim"), "params", "--duration",
-                    "0.0005", "--out", str(params)], check=True, timeout=60)
-    ns = f"/rec_wait_{tmp_path.name[-12:].replace('-', '_')}"
+    params, ns = _params_and_namespace(tmp_path, "0.0005", "rec_wait")
     ros = ["--ros-args", "--params-file", str(params), *namespace_args(ns)]
     recorder = start_process([executable("recorder"), "--bag", str(tmp_path / "bag"),
                               "--ros-args", *namespace_args(ns)])
