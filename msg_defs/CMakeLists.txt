@@ -9,7 +9,6 @@ find_package(builtin_interfaces REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ExcitationState.msg"
   "msg/BearingKinematics.msg"
-  "msg/RollerStates.msg"
   "msg/BearingForces.msg"
   "msg/RollerStatesStamped.msg"
   "srv/ComputeBearingForces.srv"

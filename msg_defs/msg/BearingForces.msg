@@ -21,4 +21,18 @@ float64[] min_film_thickness    # minimum central film thickness over the roller
 float64[] max_contact_force     # maximum roller contact force, N
 float64[] max_contact_force_gradient  # d(max_contact_force)/d(y, z, shaft angle), 3 per bearing, N/m, N/m, N/rad (empty: not provided)
 
-RollerStates[] rollers          # per-roller detail, one per bearing when requested, else empty
+# Per-roller detail, when requested (want_rollers), else roller_count 0 and
+# roller_table empty. One table of 7 rows (ROLLER_*) x bearings x roller_count,
+# row-major: entry (r * n + b) * roller_count + j is row r of roller j of bearing b
+# (n = bearings of the request). One array, not a message per bearing: rclpy builds a
+# Python object for every nested message and array on each side (ros_protocol.md 14.13).
+uint8 ROLLER_ANGLE=0                # roller azimuth theta_j, from +z towards +y, rad
+uint8 ROLLER_CONTACT_FORCE=1        # roller-inner race contact force Q_j, N
+uint8 ROLLER_FILM_THICKNESS=2       # central EHL film thickness h_c,j, m (0 in the dry model)
+uint8 ROLLER_DEFORMATION=3          # contact deformation delta_j, m (<= 0: separated)
+uint8 ROLLER_CONTACT_STIFFNESS=4    # contact stiffness K_c,j = dQ/d(delta), N/m
+uint8 ROLLER_FILM_STIFFNESS=5       # EHL film stiffness K_EHL,j = -dQ/dh_c (positive), N/m
+uint8 ROLLER_LAMBDA_RATIO=6         # film parameter h_c,j / composite roughness, 1
+uint8 ROLLER_ROWS=7                 # rows of roller_table
+uint32 roller_count                 # Z, rollers per bearing (0: no roller detail)
+float64[] roller_table              # the per-roller states, in the units of their rows

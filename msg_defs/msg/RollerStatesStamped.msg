@@ -1,6 +1,10 @@
 # Per-roller states of every bearing at one co-simulation step (published by the
-# shaft node at a configurable decimation of the steps).
+# shaft node on roller_states when asked: ros_protocol.md 14.13): the roller_count and
+# roller_table of that step's BearingForces, as received. The table's rows are the
+# BearingForces.ROLLER_* constants, each in its unit there: entry
+# (r * n + b) * roller_count + j is row r of roller j of bearing b (n bearings).
 
-std_msgs/Header header          # stamp = simulation time of the step
-uint64 step                     # step index, 0-based
-RollerStates[] bearings         # one entry per bearing, in bearing order
+std_msgs/Header header              # stamp = simulation time of the step
+uint64 step                         # step index, 0-based
+uint32 roller_count                 # Z, rollers per bearing
+float64[] roller_table              # BearingForces.ROLLER_ROWS x n x Z, row-major

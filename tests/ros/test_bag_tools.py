@@ -313,6 +313,29 @@ def test_verify_against_the_real_bearing_service_and_a_changed_viscosity(
     assert d["fields"]["forces.min_film_thickness"]["max_rel"] > 0.1
 
 
+def test_verify_a_bag_of_the_nested_roller_layout_against_todays_service(tmp_path, start_process):
+    """A bag recorded before the roller table (one RollerStates per bearing; commit
+    251b2a8, tests/data/bags/nested_rollers) verifies against today's bearing service:
+    its requests are copied into today's type, and every field, the per-roller rows
+    included, compares by name (ros_protocol.md 14.13)."""
+    from tribo_common.ros.params import params_document
+
+    from tribosim.config import load_yaml
+
+    params = tmp_path / "params.yaml"
+    params.write_text(yaml.safe_dump(params_document(load_yaml()), sort_keys=False))
+    _start_bearing_service(start_process, params, "/nested/bearing")
+    bag = Path(__file__).resolve().parents[1] / "data" / "bags" / "nested_rollers"
+    (out,) = tribosim_parallel(["verify", str(bag), "--service", "/nested/bearing",
+                                "--json", str(tmp_path / "n.json")])
+    assert out.returncode == 0, out.stdout + out.stderr
+    d = json.loads((tmp_path / "n.json").read_text())
+    assert d["n_compared"] == 3
+    for row in ("bearing_index", "angle", "contact_force", "film_thickness", "deformation",
+                "contact_stiffness", "film_stiffness", "lambda_ratio"):
+        assert d["fields"][f"forces.rollers.{row}"]["n_exceed"] == 0, row
+
+
 # -- against the full ROS co-simulation (the lead's launcher) -----------------------------
 def test_the_launcher_offers_the_ros_transport():
     """A broken launcher fails here (and in the tests below), it is never a skip."""

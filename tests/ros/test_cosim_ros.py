@@ -114,8 +114,9 @@ def test_bag_holds_every_step_and_exchange(ros_run):
         elif channel.topic.endswith("/_service_event"):
             body = msg.request[0].kinematics if msg.request else msg.response[0].forces
             events[(body.step, msg.info.event_type)] += 1
-            if msg.response and len(body.rollers):
-                assert [len(r.contact_force) for r in body.rollers] == [17, 17], body.step
+            if msg.response and body.roller_count:
+                # the table: 7 rows x 2 bearings x 17 rollers
+                assert (body.roller_count, len(body.roller_table)) == (17, 7 * 2 * 17), body.step
                 with_rollers.append(body.step)
     # step 0 is the initial state's evaluation, then one exchange per step
     every = list(range(N_STEPS + 1))

@@ -79,7 +79,7 @@ def test_bag_holds_the_exchanges_and_k(exchange_run):
         elif channel.topic.endswith("/_service_event"):
             body = msg.request[0].kinematics if msg.request else msg.response[0].forces
             events[(body.step, msg.info.event_type)] += 1
-            if msg.response and len(body.rollers):
+            if msg.response and body.roller_count:
                 with_rollers.append(body.step)
     kin = sorted(steps["/bearing_kinematics"])
     # the initial evaluation plus one per exchange; without early exchanges every K-th

@@ -144,16 +144,16 @@ def test_cold_numba_cache_run_with_roller_states(tmp_path):
     s = bag.summary()
     assert s.topics["/roller_states"].count == 40 // 10, out   # roller_decimation 10
     assert s.outcome == {"status": "completed", "text": "completed 40 of 40 steps"}
-    responses = {c.response.forces.step: c.response.forces.rollers
+    responses = {c.response.forces.step: c.response.forces
                  for c in service_exchanges(bag, "/compute_bearing_forces/_service_event")
-                 if len(c.response.forces.rollers)}
-    published = {m.message.step: m.message.bearings for m in bag.messages(["/roller_states"])}
+                 if c.response.forces.roller_count}
+    published = {m.message.step: m.message for m in bag.messages(["/roller_states"])}
     assert sorted(published) == sorted(responses) == [10, 20, 30, 40]
-    for step, bearings in published.items():
-        for got, ref in zip(bearings, responses[step], strict=True):
-            assert got.bearing_index == ref.bearing_index
-            for field in ("angle", "contact_force", "film_thickness", "lambda_ratio"):
-                assert list(getattr(got, field)) == list(getattr(ref, field)), (step, field)
+    for step, got in published.items():
+        ref = responses[step]
+        assert got.roller_count == ref.roller_count == 17, step
+        assert len(got.roller_table) == 7 * 2 * 17, step
+        assert list(got.roller_table) == list(ref.roller_table), step
 
 
 def test_two_runs_in_one_domain_equal_their_solo_runs(tmp_path):

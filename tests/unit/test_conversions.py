@@ -1,5 +1,6 @@
 """The bearing exchange's ROS message conversions (tribo_common.ros.conversions):
-float64 values cross bit for bit, every field into its own message field."""
+float64 values cross bit for bit, every field into its own message field, the
+per-roller states into the rows of the roller table that the .msg defines."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,7 +10,10 @@ from rclpy.serialization import deserialize_message, serialize_message
 from tribo_interfaces.msg import BearingForces
 
 from tribo_common.bearing_exchange import BearingForcesSample, RollerStatesSample
-from tribo_common.ros.conversions import forces_from_msg, forces_to_msg
+import pytest
+
+from tribo_common.ros.conversions import (ROLLER_ROWS, fill_roller_table, forces_from_msg,
+                                          forces_to_msg, rollers_from_table)
 
 ROLLER_FIELDS = ("angle", "contact_force", "film_thickness", "deformation",
                  "contact_stiffness", "film_stiffness", "lambda_ratio")
@@ -49,3 +53,40 @@ def test_a_reused_message_drops_the_rollers_of_an_earlier_answer():
     msg = forces_to_msg(_sample(rng))
     plain = dataclasses.replace(_sample(rng), rollers=None)
     assert forces_from_msg(forces_to_msg(plain, msg=msg)).rollers is None
+
+
+def test_the_roller_rows_are_the_message_constants():
+    """ROLLER_ROWS (the conversion's order) against BearingForces.ROLLER_* (the .msg)."""
+    assert [getattr(BearingForces, "ROLLER_" + name.upper()) for name in ROLLER_ROWS] == \
+        list(range(BearingForces.ROLLER_ROWS))
+    assert sorted(ROLLER_ROWS) == sorted(ROLLER_FIELDS)
+
+
+def test_the_roller_table_is_rows_by_bearings_by_rollers():
+    """Entry (r n + b) Z + j is row r of roller j of bearing b, as the .msg states:
+    the contact force of roller 3 of bearing 1, read at its documented index."""
+    ref = _sample(np.random.default_rng(5), n=2, z=5)
+    msg = forces_to_msg(ref)
+    r, n, z = BearingForces.ROLLER_CONTACT_FORCE, 2, 5
+    assert msg.roller_count == z and len(msg.roller_table) == BearingForces.ROLLER_ROWS * n * z
+    assert msg.roller_table[(r * n + 1) * z + 3] == ref.rollers[1].contact_force[3]
+    r = BearingForces.ROLLER_LAMBDA_RATIO
+    assert msg.roller_table[(r * n + 0) * z + 4] == ref.rollers[0].lambda_ratio[4]
+
+
+def test_rollers_of_other_counts_or_order_are_refused_by_name():
+    rng = np.random.default_rng(6)
+    ref = _sample(rng, n=2, z=5)
+    short = dataclasses.replace(ref.rollers[1], contact_force=np.ones(4))
+    with pytest.raises(ValueError, match=r"rollers\[1\].*expected 5"):
+        fill_roller_table(BearingForces(), [ref.rollers[0], short])
+    with pytest.raises(ValueError, match=r"bearing_index = 1: expected 0"):
+        fill_roller_table(BearingForces(), [ref.rollers[1], ref.rollers[0]])
+
+
+def test_a_roller_table_of_the_wrong_length_is_refused_by_name():
+    msg = forces_to_msg(_sample(np.random.default_rng(7), n=2, z=5))
+    msg.roller_table = msg.roller_table[:-1]
+    with pytest.raises(ValueError, match=r"roller_table: 69 values, expected 7 rows x 2"):
+        forces_from_msg(msg)
+    assert rollers_from_table(BearingForces()) is None

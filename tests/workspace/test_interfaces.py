@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from tribo_interfaces.msg import BearingForces, BearingKinematics, ExcitationState, RollerStates
+from tribo_interfaces.msg import BearingForces, BearingKinematics, ExcitationState
 from tribo_interfaces.srv import ComputeBearingForces
 
 MSG_DIR = Path(__file__).resolve().parents[2] / "msg_defs"
@@ -43,12 +43,8 @@ def _forces() -> BearingForces:
     f.film_converged = [True, False]
     f.min_film_thickness = [1.2e-6, 4.15e-6]
     f.max_contact_force = [800.0, 1e-3]
-    r = RollerStates()
-    r.bearing_index = 1
-    for name in ("angle", "contact_force", "film_thickness", "deformation",
-                 "contact_stiffness", "film_stiffness", "lambda_ratio"):
-        setattr(r, name, list(np.linspace(0.0, 1.0, 17) * (1 + len(name))))
-    f.rollers = [r]
+    f.roller_count = 17
+    f.roller_table = list(np.linspace(0.0, 1.0, 7 * 2 * 17) * 3.0)
     return f
 
 

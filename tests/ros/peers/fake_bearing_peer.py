@@ -15,7 +15,6 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
-from tribo_interfaces.msg import RollerStates
 from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.ros.status import READY, StatusPublisher
@@ -36,9 +35,11 @@ def respond(request, response, k, c):
     f.min_film_thickness = [1.0e-6] * n
     f.max_contact_force = [abs(v) for v in f.force_y]
     if request.want_rollers:
-        f.rollers = [RollerStates(bearing_index=b, angle=[0.1 * j for j in range(17)],
-                                  contact_force=[float(j) for j in range(17)])
-                     for b in range(n)]
+        # the table's rows (BearingForces.ROLLER_*) x n bearings x 17 rollers: the angle
+        # and contact force rows filled, the others 0
+        rows = [[0.1 * j for j in range(17)] * n, [float(j) for j in range(17)] * n]
+        f.roller_count = 17
+        f.roller_table = [v for row in rows for v in row] + [0.0] * (5 * n * 17)
     f.status = f.STATUS_OK
     return response
 

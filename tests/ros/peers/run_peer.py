@@ -29,7 +29,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
-from tribo_interfaces.msg import BearingKinematics, ExcitationState, RollerStates, RollerStatesStamped
+from tribo_interfaces.msg import BearingKinematics, ExcitationState, RollerStatesStamped
 from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.ros.status import READY, STATUS_QOS, StatusPublisher
@@ -128,9 +128,9 @@ def main():
             rs = RollerStatesStamped()
             rs.header = kin.header
             rs.step = i
-            rs.bearings = [RollerStates(bearing_index=b, angle=[0.1 * j + i for j in range(17)],
-                                        contact_force=[100.0 * j for j in range(17)])
-                           for b in range(2)]
+            rs.roller_count = 17    # rows angle, contact force (the others 0) x 2 x 17
+            rs.roller_table = ([0.1 * j + i for j in range(17)] * 2
+                               + [100.0 * j for j in range(17)] * 2 + [0.0] * (5 * 2 * 17))
             pubs["/roller_states"].publish(rs)
         if i % 100 == 0:
             print(f"STEP {i}", flush=True)

@@ -25,7 +25,6 @@ RUN_TYPES = [
     "tribo_interfaces/msg/BearingKinematics",
     "tribo_interfaces/msg/RollerStatesStamped",
     "tribo_interfaces/msg/BearingForces",
-    "tribo_interfaces/msg/RollerStates",
     "tribo_interfaces/srv/ComputeBearingForces_Event",
     "tribo_interfaces/srv/ComputeBearingForces_Request",
     "tribo_interfaces/srv/ComputeBearingForces_Response",
@@ -53,7 +52,7 @@ def sample(type_name: str):
     """A message of the type with non-default values in every field."""
     from rosgraph_msgs.msg import Clock
     from tribo_interfaces.msg import (BearingForces, BearingKinematics, ExcitationState,
-                                      RollerStates, RollerStatesStamped)
+                                      RollerStatesStamped)
     from tribo_interfaces.srv import ComputeBearingForces
 
     def kin():
@@ -65,12 +64,12 @@ def sample(type_name: str):
         k.shaft_speed, k.shaft_angle = [2199.1, 2199.1], [1e9, -1e-9]
         return k
 
-    def rollers(b):
-        return RollerStates(bearing_index=b, angle=[0.1 * j for j in range(17)],
-                            contact_force=[float(j) ** 2 for j in range(17)],
-                            film_thickness=[1e-6] * 17, deformation=[-1e-7] * 17,
-                            contact_stiffness=[3e8] * 17, film_stiffness=[4e9] * 17,
-                            lambda_ratio=[5.88] * 17)
+    def rollers(msg):
+        """7 rows x 2 bearings x 17 rollers, every value its own."""
+        msg.roller_count = 17
+        msg.roller_table = [(r + 1) * 10.0 ** (r - 3) + 1e-3 * b + 1e-6 * j ** 2
+                            for r in range(7) for b in range(2) for j in range(17)]
+        return msg
 
     def forces():
         f = BearingForces(step=99, status=2, message="capped at 50 iterations")
@@ -82,8 +81,7 @@ def sample(type_name: str):
         f.film_converged = [True, False]
         f.min_film_thickness = [4.15e-6, 1e-9]
         f.max_contact_force = [800.0, 0.0]
-        f.rollers = [rollers(0), rollers(1)]
-        return f
+        return rollers(f)
 
     if type_name == "rosgraph_msgs/msg/Clock":
         c = Clock()
@@ -98,11 +96,9 @@ def sample(type_name: str):
     if type_name == "tribo_interfaces/msg/BearingKinematics":
         return kin()
     if type_name == "tribo_interfaces/msg/RollerStatesStamped":
-        return RollerStatesStamped(step=10, bearings=[rollers(0), rollers(1)])
+        return rollers(RollerStatesStamped(step=10))
     if type_name == "tribo_interfaces/msg/BearingForces":
         return forces()
-    if type_name == "tribo_interfaces/msg/RollerStates":
-        return rollers(1)
     if type_name.endswith("_Request"):
         return ComputeBearingForces.Request(kinematics=kin(), want_rollers=True)
     if type_name.endswith("_Response"):
@@ -157,7 +153,7 @@ def test_event_schema_lists_every_nested_type_once():
         "service_msgs/ServiceEventInfo", "builtin_interfaces/Time",
         "tribo_interfaces/ComputeBearingForces_Request", "tribo_interfaces/BearingKinematics",
         "std_msgs/Header", "tribo_interfaces/ComputeBearingForces_Response",
-        "tribo_interfaces/BearingForces", "tribo_interfaces/RollerStates"])
+        "tribo_interfaces/BearingForces"])
     first = text.split("\n" + "=" * 80 + "\n")[0].splitlines()
     assert first == ["service_msgs/ServiceEventInfo info",
                      "tribo_interfaces/ComputeBearingForces_Request[<=1] request",

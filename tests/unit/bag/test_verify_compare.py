@@ -21,8 +21,11 @@ def response(fy=(-1500.0, 20.0), k=(1e8, 0.0, 0.0, 2e8), status=0, iters=(4, 4),
     f.stiffness = list(k) * 2
     f.film_iterations = list(iters)
     f.film_converged = [True, True]
-    from tribo_interfaces.msg import RollerStates
-    f.rollers = [RollerStates(bearing_index=b, contact_force=[1.0, 2.0, 3.0]) for b in range(rollers)]
+    if rollers:     # rows x bearings x 3 rollers: contact forces 1, 2, 3 N, the rest 0
+        row = f.ROLLER_CONTACT_FORCE
+        f.roller_count = 3
+        f.roller_table = [float(j + 1) if r == row else 0.0
+                          for r in range(f.ROLLER_ROWS) for _ in range(rollers) for j in range(3)]
     return r
 
 
@@ -65,7 +68,8 @@ def test_ignored_fields_are_not_compared_and_rollers_group_over_bearings():
                           ignore=["forces.film_iterations"])
     assert "forces.film_iterations" not in d
     a, b = response(rollers=2), response(rollers=2)
-    b.forces.rollers[1].contact_force = [1.0, 2.0, 3.5]
+    row, n = b.forces.ROLLER_CONTACT_FORCE, 2
+    b.forces.roller_table[(row * n + 1) * 3 + 2] = 3.5      # bearing 1, roller 2: 3 -> 3.5 N
     d = compare_responses(a, b)
     assert d["forces.rollers.contact_force"]["abs"] == 0.5
     assert math.isclose(d["forces.rollers.contact_force"]["rel"], 0.5 / 3.0)

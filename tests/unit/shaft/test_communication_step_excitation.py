@@ -83,7 +83,7 @@ def test_every_physical_field_is_compared(model):
 
 
 def test_roller_states_from_the_response_serialise_as_the_driver_builds_them():
-    """The master publishes /roller_states from the response's own RollerStates: the
+    """The master publishes /roller_states from the response's own roller table: the
     same values as the message built from the decoded answer, also after a CDR round
     trip. (Decoded values, not raw bytes: rclpy's CDR bytes carry uninitialised
     alignment padding, so two equal messages can serialise to different bytes.)"""
@@ -103,6 +103,7 @@ def test_roller_states_from_the_response_serialise_as_the_driver_builds_them():
     mine = ShaftDynamicsMaster.roller_message(driver, 10, response)
     reference = roller_states_message(10, driver.integrator.time_of(10),
                                       forces_from_msg(response))
-    assert len(mine.bearings) == 2
+    assert mine.roller_count == driver.local_bearing_model().roller_count
+    assert len(mine.roller_table) == 7 * 2 * mine.roller_count
     assert mine == reference
     assert deserialize_message(serialize_message(mine), RollerStatesStamped) == reference

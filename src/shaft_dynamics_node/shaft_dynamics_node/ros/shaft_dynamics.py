@@ -399,7 +399,7 @@ class ShaftDynamicsMaster(Node):
     @staticmethod
     def roller_message(driver, step: int, response) -> RollerStatesStamped:
         """``roller_states`` of an exchange from the bearing's response message itself
-        (its ``RollerStates`` as received: the same values as
+        (its ``roller_table`` as received: the same values as
         ``driver.roller_message``, without converting them to arrays and back)."""
         from tribo_common.ros.stamps import set_stamp
 
@@ -407,7 +407,8 @@ class ShaftDynamicsMaster(Node):
         set_stamp(msg.header.stamp, driver.integrator.time_of(step))
         msg.header.frame_id = "shaft"
         msg.step = int(step)
-        msg.bearings = response.rollers
+        msg.roller_count = response.roller_count
+        msg.roller_table = response.roller_table
         return msg
 
     # -- the run ---------------------------------------------------------------------

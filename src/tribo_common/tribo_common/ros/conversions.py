@@ -12,7 +12,7 @@ from __future__ import annotations
 import array
 
 import numpy as np
-from tribo_interfaces.msg import BearingForces, BearingKinematics, RollerStates, RollerStatesStamped
+from tribo_interfaces.msg import BearingForces, BearingKinematics, RollerStatesStamped
 
 from tribo_common.bearing_exchange import (BearingForcesSample, BearingKinematicsSample,
                                            RollerStatesSample)
@@ -80,26 +80,72 @@ def kinematics_from_msg(msg: BearingKinematics) -> BearingKinematicsSample:
                                    ydot=ydot, zdot=zdot, shaft_speed=speed, shaft_angle=angle)
 
 
-def roller_states_to_msg(r: RollerStatesSample) -> RollerStates:
-    """RollerStatesSample -> RollerStates message (each field through its own buffer:
-    seven ``tobytes`` cost less than joining the fields into one table first)."""
-    msg = RollerStates()
-    msg.bearing_index = int(r.bearing_index)
-    (msg.angle, msg.contact_force, msg.film_thickness, msg.deformation,
-     msg.contact_stiffness, msg.film_stiffness, msg.lambda_ratio) = [
-        to_float_array(x) for x in (r.angle, r.contact_force, r.film_thickness,
-                                    r.deformation, r.contact_stiffness, r.film_stiffness,
-                                    r.lambda_ratio)]
-    return msg
+#: The rows of a message's ``roller_table``, in order (``BearingForces.ROLLER_*``, also
+#: the layout of ``RollerStatesStamped``): the :class:`RollerStatesSample` array of each.
+ROLLER_ROWS: tuple[str, ...] = ("angle", "contact_force", "film_thickness", "deformation",
+                                "contact_stiffness", "film_stiffness", "lambda_ratio")
 
 
-def roller_states_from_msg(msg: RollerStates) -> RollerStatesSample:
-    angle, force, film, deformation, kc, kehl, lam = _float_arrays(
-        [msg.angle, msg.contact_force, msg.film_thickness, msg.deformation,
-         msg.contact_stiffness, msg.film_stiffness, msg.lambda_ratio])
-    return RollerStatesSample(bearing_index=int(msg.bearing_index), angle=angle,
-                              contact_force=force, film_thickness=film, deformation=deformation,
-                              contact_stiffness=kc, film_stiffness=kehl, lambda_ratio=lam)
+def fill_roller_table(msg, rollers) -> None:
+    """Set ``roller_count`` and ``roller_table`` of a ``BearingForces`` or
+    ``RollerStatesStamped`` from per-bearing samples (ros_protocol.md 14.13).
+
+    The table is ROLLER_ROWS x bearings x Z, row-major: one buffer, one array field
+    (a nested message per bearing cost rclpy a Python object and seven arrays on each
+    side). None or [] leaves (or makes) it empty with ``roller_count`` 0.
+
+    Raises
+    ------
+    ValueError
+        The samples are out of bearing order or their roller counts differ.
+    """
+    if not rollers:
+        if msg.roller_count or len(msg.roller_table):    # a reused message: clear it
+            msg.roller_count = 0
+            msg.roller_table = array.array("d")
+        return
+    z = len(rollers[0].angle)
+    table = np.empty((len(ROLLER_ROWS), len(rollers), z))
+    for b, r in enumerate(rollers):
+        if r.bearing_index != b:
+            raise ValueError(f"rollers[{b}].bearing_index = {r.bearing_index}: expected {b}"
+                             " (the samples in bearing order)")
+        try:
+            table[:, b] = [getattr(r, name) for name in ROLLER_ROWS]
+        except ValueError:
+            raise ValueError(f"rollers[{b}]: arrays of {[len(getattr(r, n)) for n in ROLLER_ROWS]}"
+                             f" rollers, expected {z} each (rollers[0]'s count)") from None
+    msg.roller_count = z
+    msg.roller_table = array.array("d", table.tobytes())
+
+
+def rollers_from_table(msg, n_bearings: int | None = None) -> list[RollerStatesSample] | None:
+    """Per-bearing :class:`RollerStatesSample` list of a message's ``roller_table``
+    (None when ``roller_count`` is 0); the samples' arrays are views of one copy.
+
+    Parameters
+    ----------
+    msg : BearingForces or RollerStatesStamped
+    n_bearings : int, optional
+        Bearings the table must cover (a response's force count); default: its
+        length over ROLLER_ROWS x ``roller_count``.
+
+    Raises
+    ------
+    ValueError
+        The table's length is not ROLLER_ROWS x ``n_bearings`` x ``roller_count``.
+    """
+    z = int(msg.roller_count)
+    if z == 0:
+        return None
+    rows = len(ROLLER_ROWS)
+    table = from_float_array(msg.roller_table)
+    n = table.size // (rows * z) if n_bearings is None else int(n_bearings)
+    if n < 1 or table.size != rows * n * z:
+        raise ValueError(f"roller_table: {table.size} values, expected {rows} rows x {n} "
+                         f"bearings x roller_count {z}")
+    table = table.reshape(rows, n, z)
+    return [RollerStatesSample(b, *table[:, b]) for b in range(n)]
 
 
 def forces_to_msg(f: BearingForcesSample, time: float = 0.0,
@@ -128,13 +174,13 @@ def forces_to_msg(f: BearingForcesSample, time: float = 0.0,
             np.asarray(f.max_contact_force_gradient, dtype=np.float64).reshape(-1))
     else:       # a reused message must not keep an earlier sample's gradient
         msg.max_contact_force_gradient = array.array("d")
-    msg.rollers = [roller_states_to_msg(r) for r in (f.rollers or [])]
+    fill_roller_table(msg, f.rollers)
     return msg
 
 
 def forces_from_msg(msg: BearingForces) -> BearingForcesSample:
     """BearingForcesSample of a BearingForces message (arrays copied out of the message;
-    the per-bearing vectors share one buffer, the roller states one per bearing)."""
+    the per-bearing vectors share one buffer, the roller table another)."""
     fy, fz, hmin, qmax = _float_arrays([msg.force_y, msg.force_z, msg.min_film_thickness,
                                         msg.max_contact_force])
     n = len(fy)
@@ -152,7 +198,7 @@ def forces_from_msg(msg: BearingForces) -> BearingForcesSample:
         else np.asarray(msg.film_iterations, dtype=np.int64),
         film_converged=np.array(msg.film_converged, dtype=bool),
         min_film_thickness=hmin, max_contact_force=qmax,
-        rollers=[roller_states_from_msg(r) for r in msg.rollers] or None,
+        rollers=rollers_from_table(msg, n),
         max_contact_force_gradient=(from_float_array(msg.max_contact_force_gradient)
                                     .reshape(n, 3) if len(msg.max_contact_force_gradient)
                                     else None))
@@ -175,5 +221,5 @@ def roller_states_message(step: int, time: float,
     msg.header.stamp = stamp_from_time(time)
     msg.header.frame_id = "shaft"
     msg.step = int(step)
-    msg.bearings = [roller_states_to_msg(r) for r in (forces.rollers or [])]
+    fill_roller_table(msg, forces.rollers)
     return msg

@@ -1,7 +1,8 @@
 """Decoded messages as flat named columns with units (for export, plot and verify).
 
 A message becomes an ordered mapping ``name -> scalar``: nested fields join with
-``.``, array elements get ``[i]`` (``y[0]``, ``bearings[1].contact_force[16]``),
+``.``, array elements get ``[i]`` (``y[0]``), the rows of a per-roller table their
+bearing, row and roller (``rollers[1].contact_force[16]``: :data:`TABLE_FIELDS`),
 ``builtin_interfaces/Time`` values become one column in seconds
 (``header.stamp``), byte arrays (``info.client_gid``) one hex string. The 4-per-bearing
 row-major tangent matrices get their component: ``stiffness[0,yz]``.
@@ -46,6 +47,8 @@ UNITS: dict[str, str] = {
     "tribo_interfaces/BearingForces.min_film_thickness": "m",
     "tribo_interfaces/BearingForces.max_contact_force": "N",
     "tribo_interfaces/BearingForces.max_contact_force_gradient": "N/m, N/m, N/rad",
+    # the nested per-bearing layout of bags recorded before the roller table
+    # (ros_protocol.md 14.13); their columns are named as the table's are (TABLE_FIELDS)
     "tribo_interfaces/RollerStates.angle": "rad",
     "tribo_interfaces/RollerStates.contact_force": "N",
     "tribo_interfaces/RollerStates.film_thickness": "m",
@@ -54,6 +57,24 @@ UNITS: dict[str, str] = {
     "tribo_interfaces/RollerStates.film_stiffness": "N/m",
     "tribo_interfaces/RollerStates.lambda_ratio": "1",
 }
+
+#: The rows of the per-roller tables (``BearingForces.ROLLER_*``, in order) and their
+#: units, as the .msg comments state them.
+ROLLER_TABLE_ROWS: tuple[tuple[str, str], ...] = (
+    ("angle", "rad"), ("contact_force", "N"), ("film_thickness", "m"), ("deformation", "m"),
+    ("contact_stiffness", "N/m"), ("film_stiffness", "N/m"), ("lambda_ratio", "1"))
+
+#: Tables of rows x bearings x count (ros_protocol.md 14.13): ``pkg/Type.field`` ->
+#: (the count field, the column group, the rows). Their columns are named as those of
+#: the nested layout that older bags carry (one message per bearing):
+#: ``rollers[b].bearing_index``, then ``rollers[b].<row>[j]`` for each row, bearing by
+#: bearing, so exports and replays read bags of either layout alike.
+TABLE_FIELDS: dict[str, tuple[str, str, tuple[tuple[str, str], ...]]] = {
+    "tribo_interfaces/BearingForces.roller_table": ("roller_count", "rollers", ROLLER_TABLE_ROWS),
+    "tribo_interfaces/RollerStatesStamped.roller_table": ("roller_count", "bearings",
+                                                          ROLLER_TABLE_ROWS),
+}
+_TABLE_COUNTS = {key.split(".")[0] + "." + count for key, (count, _, _) in TABLE_FIELDS.items()}
 
 #: Fields holding a 2x2 matrix per bearing, row-major: the component labels.
 MATRIX_FIELDS = {"tribo_interfaces/BearingForces.stiffness": ("yy", "yz", "zy", "zz"),
@@ -125,6 +146,10 @@ def _flatten_into(msg: Any, prefix: str, out: dict, units: dict | None) -> None:
         col = f"{prefix}{name}"
         fkey = f"{tkey}.{name}"
         unit = UNITS.get(fkey, "")
+        if fkey in _TABLE_COUNTS:
+            continue                                 # the table's shape (TABLE_FIELDS)
+        if fkey in TABLE_FIELDS and _flatten_table(msg, fkey, value, prefix, out, units):
+            continue
         if _is_message(value):
             if _is_time(value):
                 out[col] = float(value.sec) + 1e-9 * float(value.nanosec)
@@ -161,6 +186,44 @@ def _flatten_into(msg: Any, prefix: str, out: dict, units: dict | None) -> None:
             out[col] = _scalar(value)
             if units is not None:
                 units[col] = unit
+
+
+def _flatten_table(msg: Any, fkey: str, value: Any, prefix: str, out: dict,
+                   units: dict | None) -> bool:
+    """Columns of a rows x bearings x count table (TABLE_FIELDS), named as the nested
+    layout's; False (the caller then writes the field and its count as they are) when
+    its length is not rows x bearings x count.
+
+    >>> from types import SimpleNamespace as N
+    >>> class F(N): _type = "tribo_interfaces/BearingForces"
+    >>> cols = flatten(F(roller_count=1, roller_table=[float(i) for i in range(14)]))
+    >>> cols["rollers[1].bearing_index"], cols["rollers[1].angle[0]"], cols["rollers[0].contact_force[0]"]
+    (1, 1.0, 2.0)
+    """
+    count_field, group, rows = TABLE_FIELDS[fkey]
+    z = int(getattr(msg, count_field, 0))
+    seq = list(value)
+    n = len(seq) // (len(rows) * z) if z > 0 else 0
+    if z <= 0 or n == 0 or len(seq) != len(rows) * n * z:
+        if not seq and z == 0:
+            return True                               # no table: no columns (as no nesting)
+        out[f"{prefix}{count_field}"] = z
+        if units is not None:
+            units[f"{prefix}{count_field}"] = ""
+        return False
+    for b in range(n):
+        base = f"{prefix}{group}[{b}]."
+        out[base + "bearing_index"] = b
+        if units is not None:
+            units[base + "bearing_index"] = ""
+        for r, (row, unit) in enumerate(rows):
+            start = (r * n + b) * z
+            for j in range(z):
+                c = f"{base}{row}[{j}]"
+                out[c] = _scalar(seq[start + j])
+                if units is not None:
+                    units[c] = unit
+    return True
 
 
 def _scalar(v: Any) -> Any:

@@ -45,6 +45,34 @@ class ReplayResult:
     recorded_s: float = 0.0
 
 
+def check_recorded_layout(channel) -> None:
+    """Refuse a channel recorded with another layout of its type than the installed one
+    (their RIHS01 type hashes differ, e.g. a bag of the per-roller states as one
+    message per bearing, ros_protocol.md 14.13): replay republishes the recorded bytes
+    under the installed type, which its readers would misread. A channel without a
+    recorded hash is not checked.
+
+    Raises
+    ------
+    ValueError
+        Names the topic, the type and both hashes.
+    """
+    from .schema import type_hash
+
+    recorded = channel.type_hash
+    if not recorded:
+        return
+    installed = type_hash(channel.type_name)
+    if recorded != installed:
+        raise ValueError(
+            f"{channel.topic}: recorded as {channel.type_name} of type hash {recorded}, the "
+            f"installed interface's is {installed} (the interface changed since the bag was "
+            "recorded): replay republishes the recorded bytes, which readers of today's "
+            "type cannot decode. `tribosim bag export` and `bag plot` read the bag with its "
+            "own schema; `bag verify` re-sends its requests to today's node; or leave the "
+            "topic out with --topics")
+
+
 def replay(bag_path, rate: float = 1.0, topics: Iterable[str] | None = None,
            wait_subscribers: int = 0, wait_timeout: float = 30.0, clock: bool = True,
            out: TextIO = sys.stdout) -> ReplayResult:
@@ -72,6 +100,7 @@ def replay(bag_path, rate: float = 1.0, topics: Iterable[str] | None = None,
     for t in selected:
         if t not in recorded:
             raise ValueError(f"--topics {t!r}: not in the bag; topics are {sorted(recorded)}")
+        check_recorded_layout(recorded[t])
     clock_topics = [t for t, c in recorded.items() if c.type_name == "rosgraph_msgs/msg/Clock"]
     if clock:
         selected += [t for t in clock_topics if t not in selected]

@@ -7,7 +7,7 @@ field by field.
 
 Deviation of a field at a step (a field = a response field with its indices dropped,
 e.g. ``forces.force_y`` over both bearings, ``forces.rollers.contact_force`` over all
-rollers):
+rollers (a row of the roller table, named by ``flatten.TABLE_FIELDS``):
 
 - absolute: ``max_i |new_i - rec_i|`` (in the field's unit);
 - relative: the absolute deviation divided by ``max_i |rec_i|``, the field's magnitude
@@ -19,6 +19,11 @@ implementation answers bit-identically, float64 end to end). Integer, boolean an
 fields (status, step, film iterations, film convergence, message) must match exactly;
 a length change fails the field. The verdict: pass if no field exceeds at any step;
 reported are the maximum deviations per field and the first step that exceeds.
+
+The recorded events are decoded with the bag's own schema, so a bag recorded before an
+interface change (the per-roller states as one message per bearing, ros_protocol.md
+14.13) is verified against today's node: each recorded request is copied field by
+field into the installed request type (:func:`to_message`).
 """
 from __future__ import annotations
 
@@ -28,7 +33,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from typing import Any, Iterable
 
-from .flatten import field_group, flatten, matches
+from .flatten import field_group, flatten, is_message, matches
 from .reader import Bag, service_exchanges
 
 EVENT_SUFFIX = "/_service_event"
@@ -221,7 +226,7 @@ def verify(bag_path, service: str | None = None, event_topic: str | None = None,
 
     if not (rtol >= 0 and atol >= 0):
         raise ValueError(f"tolerances rtol = {rtol!r}, atol = {atol!r}: expected >= 0")
-    bag = Bag(bag_path, decoder="rclpy")
+    bag = Bag(bag_path)             # the bag's own schema (module docstring)
     topic = event_topic or find_event_topic(bag, service)
     ch = next((c for c in bag.channels.values() if c.topic == topic), None)
     if ch is None:
@@ -250,7 +255,7 @@ def verify(bag_path, service: str | None = None, event_topic: str | None = None,
             if ex.response is None:
                 result.n_without_response += 1
                 continue
-            fut = client.call_async(ex.request)
+            fut = client.call_async(to_message(ex.request, cls.Request))
             deadline = time.monotonic() + call_timeout
             while not fut.done():
                 if time.monotonic() > deadline:
@@ -281,6 +286,32 @@ def verify(bag_path, service: str | None = None, event_topic: str | None = None,
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
+
+
+def to_message(decoded: Any, cls: type, path: str = "request") -> Any:
+    """An instance of the rclpy message class ``cls`` with the field values of
+    ``decoded`` (a message decoded with a bag's schema), field by field and nested
+    messages recursively.
+
+    Raises
+    ------
+    ValueError
+        ``decoded`` lacks a field of ``cls`` (names it: the bag's layout differs).
+    """
+    out = cls()
+    for name in cls.get_fields_and_field_types():
+        if not hasattr(decoded, name):
+            raise ValueError(f"{path}.{name}: not in the recorded message (recorded with "
+                             f"another layout of {cls.__module__.split('.')[0]}/{cls.__name__})")
+        value, default = getattr(decoded, name), getattr(out, name)
+        if hasattr(type(default), "get_fields_and_field_types"):
+            value = to_message(value, type(default), f"{path}.{name}")
+        elif isinstance(default, list) and value and is_message(value[0]):
+            raise ValueError(f"{path}.{name}: sequences of messages are not copied")
+        elif not isinstance(value, (bool, int, float, str)):
+            value = list(value)
+        setattr(out, name, value)
+    return out
 
 
 def _step_of(request: Any, k: int) -> int:
