@@ -261,10 +261,15 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             follow_up[0] = SideProcess(lambda: after_master(result_file), mode="thread")
 
     rc, message, cause = 0, "", ""
+    follower = None              # the remote master's follower, without a master here
     previous = signal.signal(signal.SIGTERM, _raise_stopped)
     try:
         if "recorder" in local:
             bag_dir.parent.mkdir(parents=True, exist_ok=True)
+        if "master" not in local:       # before the local nodes (RemoteMasterFollower)
+            from .ros.remote import RemoteMasterFollower
+
+            follower = RemoteMasterFollower(namespace)
         for role in local:
             spec = NODES[role]
             start(spec.node_name, [executable(spec.executable), *argument_text(spec, settings),
@@ -290,9 +295,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             if rc == 0:
                 start_follow_up()
         else:
-            from .ros.remote import follow_remote_master
-
-            rc, message = follow_remote_master(namespace, procs, timeout, startup_timeout)
+            rc, message = follower.wait(procs, timeout, startup_timeout)
             cause = message.splitlines()[0] if message else ""
     except (KeyboardInterrupt, RunStopped) as exc:
         signum = exc.signum if isinstance(exc, RunStopped) else signal.SIGINT
@@ -302,6 +305,8 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)   # finish the shutdown first
         codes = _stop_all(procs, master, _RecorderStop(watch, namespace, bag_dir, rc, cause))
+        if follower is not None:
+            follower.close()
         if watch is not None:
             watch.close()
         join_quietly(preparing[0])

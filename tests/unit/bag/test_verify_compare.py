@@ -5,10 +5,12 @@ Expected deviations are computed by hand from the definitions in tribosim.bag.ve
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace as N
 
+import pytest
 from tribo_interfaces.srv import ComputeBearingForces
 
-from tribosim.bag.verify import compare_responses
+from tribosim.bag.verify import compare_responses, to_message
 
 
 def response(fy=(-1500.0, 20.0), k=(1e8, 0.0, 0.0, 2e8), status=0, iters=(4, 4), rollers=0):
@@ -80,3 +82,22 @@ def test_nan_equal_to_nan_but_not_to_a_number():
         "forces.force_y"]["exceeds"]
     d = compare_responses(response(fy=(1.0, 1.0)), response(fy=(math.nan, 1.0)))
     assert d["forces.force_y"]["exceeds"] and d["forces.force_y"]["abs"] == math.inf
+
+
+def test_a_request_decoded_with_the_bags_schema_becomes_todays_request():
+    """to_message copies a request decoded from a bag (here as mcap-ros2 gives it:
+    plain objects, lists) into the installed rclpy type, bit for bit, and names a field
+    the recording lacks."""
+    y = [1.0e-6 / 3.0, -2.5e-7]
+    decoded = N(kinematics=N(header=N(stamp=N(sec=7, nanosec=999_999_999), frame_id="shaft"),
+                             step=12345678901, time=1.0 / 3.0, y=y, z=[0.1, 0.2],
+                             ydot=[0.0, 1e-300], zdot=[-0.0, 3.0], shaft_speed=[1309.0, 1309.0],
+                             shaft_angle=[1e9, -1e-9]),
+                want_rollers=True)
+    got = to_message(decoded, ComputeBearingForces.Request)
+    assert isinstance(got, ComputeBearingForces.Request) and got.want_rollers is True
+    assert got.kinematics.step == 12345678901 and got.kinematics.header.stamp.nanosec == 999_999_999
+    assert list(got.kinematics.y) == y and list(got.kinematics.shaft_angle) == [1e9, -1e-9]
+    del decoded.kinematics.zdot
+    with pytest.raises(ValueError, match=r"request\.kinematics\.zdot: not in the recorded"):
+        to_message(decoded, ComputeBearingForces.Request)
