@@ -89,6 +89,12 @@ class RollerStatesSample:
     lambda_ratio: np.ndarray
 
 
+#: The arrays of :class:`RollerStatesSample`, in the order of the rows of the messages'
+#: roller table (``BearingForces.ROLLER_*``; docs/design/ros_protocol.md 14.13).
+ROLLER_ROWS: tuple[str, ...] = ("angle", "contact_force", "film_thickness", "deformation",
+                                "contact_stiffness", "film_stiffness", "lambda_ratio")
+
+
 @dataclass(frozen=True)
 class BearingForcesSample:
     """Bearing model answer for one step.

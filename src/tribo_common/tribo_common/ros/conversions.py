@@ -14,8 +14,8 @@ import array
 import numpy as np
 from tribo_interfaces.msg import BearingForces, BearingKinematics, RollerStatesStamped
 
-from tribo_common.bearing_exchange import (BearingForcesSample, BearingKinematicsSample,
-                                           RollerStatesSample)
+from tribo_common.bearing_exchange import (ROLLER_ROWS, BearingForcesSample,
+                                           BearingKinematicsSample, RollerStatesSample)
 from tribo_common.ros.stamps import set_stamp, stamp_from_time
 
 def to_float_array(values) -> array.array:
@@ -78,12 +78,6 @@ def kinematics_from_msg(msg: BearingKinematics) -> BearingKinematicsSample:
         [msg.y, msg.z, msg.ydot, msg.zdot, msg.shaft_speed, msg.shaft_angle])
     return BearingKinematicsSample(step=int(msg.step), time=float(msg.time), y=y, z=z,
                                    ydot=ydot, zdot=zdot, shaft_speed=speed, shaft_angle=angle)
-
-
-#: The rows of a message's ``roller_table``, in order (``BearingForces.ROLLER_*``, also
-#: the layout of ``RollerStatesStamped``): the :class:`RollerStatesSample` array of each.
-ROLLER_ROWS: tuple[str, ...] = ("angle", "contact_force", "film_thickness", "deformation",
-                                "contact_stiffness", "film_stiffness", "lambda_ratio")
 
 
 def fill_roller_table(msg, rollers) -> None:

@@ -18,6 +18,7 @@ import re
 from types import SimpleNamespace
 from typing import Any, Iterable
 
+from tribo_common.bearing_exchange import ROLLER_ROWS
 from tribo_common.units import RPM
 
 #: Units of the interface fields, as stated in the .msg comments (SI).
@@ -47,22 +48,15 @@ UNITS: dict[str, str] = {
     "tribo_interfaces/BearingForces.min_film_thickness": "m",
     "tribo_interfaces/BearingForces.max_contact_force": "N",
     "tribo_interfaces/BearingForces.max_contact_force_gradient": "N/m, N/m, N/rad",
-    # the nested per-bearing layout of bags recorded before the roller table
-    # (ros_protocol.md 14.13); their columns are named as the table's are (TABLE_FIELDS)
-    "tribo_interfaces/RollerStates.angle": "rad",
-    "tribo_interfaces/RollerStates.contact_force": "N",
-    "tribo_interfaces/RollerStates.film_thickness": "m",
-    "tribo_interfaces/RollerStates.deformation": "m",
-    "tribo_interfaces/RollerStates.contact_stiffness": "N/m",
-    "tribo_interfaces/RollerStates.film_stiffness": "N/m",
-    "tribo_interfaces/RollerStates.lambda_ratio": "1",
 }
 
 #: The rows of the per-roller tables (``BearingForces.ROLLER_*``, in order) and their
 #: units, as the .msg comments state them.
-ROLLER_TABLE_ROWS: tuple[tuple[str, str], ...] = (
-    ("angle", "rad"), ("contact_force", "N"), ("film_thickness", "m"), ("deformation", "m"),
-    ("contact_stiffness", "N/m"), ("film_stiffness", "N/m"), ("lambda_ratio", "1"))
+ROLLER_TABLE_ROWS: tuple[tuple[str, str], ...] = tuple(zip(
+    ROLLER_ROWS, ("rad", "N", "m", "m", "N/m", "N/m", "1"), strict=True))
+#: The same units for the nested per-bearing layout of bags recorded before the roller
+#: table (ros_protocol.md 14.13); their columns are named as the table's are.
+UNITS.update({f"tribo_interfaces/RollerStates.{row}": unit for row, unit in ROLLER_TABLE_ROWS})
 
 #: Tables of rows x bearings x count (ros_protocol.md 14.13): ``pkg/Type.field`` ->
 #: (the count field, the column group, the rows). Their columns are named as those of

@@ -90,4 +90,3 @@ class RemoteMasterFollower:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-
