@@ -9,7 +9,7 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from tribo_interfaces.msg import BearingForces
 
-from tribo_common.bearing_exchange import BearingForcesSample, RollerStatesSample
+from tribo_common.bearing_exchange import BearingForcesSample, RollerStatesSample, RollerTable
 import pytest
 
 from tribo_common.ros.conversions import (ROLLER_ROWS, fill_roller_table, forces_from_msg,
@@ -46,6 +46,21 @@ def test_forces_with_rollers_cross_the_message_bit_for_bit():
         for field in ROLLER_FIELDS:
             np.testing.assert_array_equal(getattr(mine, field), getattr(theirs, field),
                                           err_msg=field)
+
+
+def test_a_roller_table_answer_crosses_as_the_table_of_its_samples():
+    """The bearing model answers with a RollerTable: it fills the message with the
+    same bytes as the per-bearing samples it stands for, and the receiving side gets
+    a RollerTable holding those values."""
+    ref = _sample(np.random.default_rng(4))
+    table = dataclasses.replace(ref, rollers=RollerTable.from_samples(ref.rollers))
+    a, b = forces_to_msg(ref), forces_to_msg(table)
+    assert a.roller_count == b.roller_count == 5
+    assert a.roller_table.tobytes() == b.roller_table.tobytes()
+    got = forces_from_msg(deserialize_message(serialize_message(b), BearingForces)).rollers
+    assert isinstance(got, RollerTable)
+    assert got.table.tobytes() == table.rollers.table.tobytes()
+    assert got.roller(1, 3).tolist() == [getattr(ref.rollers[1], f)[3] for f in ROLLER_FIELDS]
 
 
 def test_a_reused_message_drops_the_rollers_of_an_earlier_answer():

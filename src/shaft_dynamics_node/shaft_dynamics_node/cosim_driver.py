@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
-from tribo_common.bearing_exchange import BearingForceProvider, BearingForcesSample
+from tribo_common.bearing_exchange import BearingForceProvider, BearingForcesSample, RollerTable
 from tribo_common.simulation import SimulationParameters
 
 from .assembly import ShaftModel
@@ -346,11 +346,8 @@ class CoSimDriver:
                 hb.roller_kin[r, :, 2] = ve[0::2]
                 hb.roller_kin[r, :, 3] = ve[1::2]
                 hb.roller_kin[r, :, 4] = last.shaft_angle
-                rs = forces.rollers[tb] if forces.rollers else None
-                if rs is not None:
-                    hb.roller[r] = [rs.angle[tr], rs.contact_force[tr], rs.film_thickness[tr],
-                                    rs.deformation[tr], rs.contact_stiffness[tr],
-                                    rs.film_stiffness[tr], rs.lambda_ratio[tr]]
+                if forces.rollers:
+                    hb.roller[r] = RollerTable.from_samples(forces.rollers).roller(tb, tr)
                 else:
                     hb.roller[r] = np.nan
                 hb.n_roller = r + 1

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from tribo_common.bearing_exchange import (STATUS_NOT_CONVERGED, STATUS_OK, BearingForcesSample,
-                                           BearingKinematicsSample, RollerStatesSample)
+from tribo_common.bearing_exchange import (ROLLER_ROWS, STATUS_NOT_CONVERGED, STATUS_OK,
+                                           BearingForcesSample, BearingKinematicsSample,
+                                           RollerStatesSample, RollerTable)
 
 from .kernel_layout import MODEL_CODES, pack_kernel_params
 from .kinematics_input import one_state, state_arrays, state_matrix
@@ -111,7 +112,7 @@ class BearingModel:
             message = (f"film iteration did not converge for bearing(s) {bad} within "
                        f"film_solver.max_iterations = {self.params.film_solver.max_iterations}"
                        f" (tolerance {self.params.film_solver.tolerance})")
-        rollers = [_roller_sample(i, tab[i]) for i in range(n)] if want_rollers else None
+        rollers = roller_table(tab) if want_rollers else None
         return BearingForcesSample(step=kinematics.step, status=status, message=message,
                                    force=force, stiffness=stiff, damping=damp,
                                    film_iterations=iters, film_converged=conv,
@@ -129,6 +130,16 @@ class BearingModel:
         evaluate_rollers(y, z, yd, zd, w, th, self.kernel_params, self.kernel_crown,
                          self.kernel_slice_x, tab)
         return _roller_sample(int(i), tab)
+
+
+#: The kernel's roller-table columns (``ROLLER_COLUMNS``) of the ROLLER_ROWS, in order.
+_ROW_COLUMNS = [ROLLER_COLUMNS.index(name) for name in ROLLER_ROWS]
+
+
+def roller_table(tab: np.ndarray) -> RollerTable:
+    """:class:`RollerTable` (ROLLER_ROWS x n_b x Z, one contiguous copy) of the
+    kernel's per-bearing roller tables ``tab`` (n_b, Z, 11), columns ``ROLLER_COLUMNS``."""
+    return RollerTable(tab.transpose(2, 0, 1)[_ROW_COLUMNS])
 
 
 def _roller_sample(i: int, tab: np.ndarray) -> RollerStatesSample:

@@ -9,6 +9,8 @@ Nothing here imports ROS.
 """
 from __future__ import annotations
 
+import operator
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Optional, Protocol
 
@@ -95,6 +97,99 @@ ROLLER_ROWS: tuple[str, ...] = ("angle", "contact_force", "film_thickness", "def
                                 "contact_stiffness", "film_stiffness", "lambda_ratio")
 
 
+class RollerTable(Sequence):
+    """The per-roller states of every bearing as one array: a sequence of
+    :class:`RollerStatesSample`, one per bearing, built only when indexed.
+
+    ``table[r, b, j]`` is row ``ROLLER_ROWS[r]`` of roller j of bearing b, in the
+    units of :class:`RollerStatesSample`: the layout of the messages' ``roller_table``
+    (docs/design/ros_protocol.md 14.13). The bearing model fills it from its kernel's
+    table and the ROS conversions copy it to and from the message as one buffer, so a
+    side that needs one roller (the master's tracked roller, :meth:`roller`) builds no
+    per-bearing sample (docs/design/communication_step.md 16.8).
+
+    Parameters
+    ----------
+    table : array_like, shape (len(ROLLER_ROWS), n_b, Z)
+        float64; kept as given when already a C-contiguous float64 array.
+
+    Raises
+    ------
+    ValueError
+        ``table`` is not three-dimensional with len(ROLLER_ROWS) rows.
+
+    Examples
+    --------
+    >>> t = RollerTable(np.arange(7 * 2 * 3, dtype=float).reshape(7, 2, 3))
+    >>> len(t), t[1].bearing_index, float(t[1].contact_force[2])
+    (2, 1, 11.0)
+    >>> t.roller(1, 2).tolist()
+    [5.0, 11.0, 17.0, 23.0, 29.0, 35.0, 41.0]
+    """
+
+    __slots__ = ("table",)
+
+    def __init__(self, table) -> None:
+        t = np.ascontiguousarray(table, dtype=np.float64)
+        if t.ndim != 3 or t.shape[0] != len(ROLLER_ROWS):
+            raise ValueError(f"roller table: shape {t.shape}, expected ({len(ROLLER_ROWS)}, "
+                             "bearings, rollers): one row per ROLLER_ROWS entry")
+        self.table = t
+
+    @classmethod
+    def from_samples(cls, samples: Sequence[RollerStatesSample]) -> "RollerTable":
+        """The table of per-bearing samples (in bearing order, equal roller counts).
+
+        Raises
+        ------
+        ValueError
+            A sample is out of bearing order, or its roller count differs from the
+            first's (names the sample and the counts).
+        """
+        if isinstance(samples, RollerTable):
+            return samples
+        z = len(samples[0].angle) if len(samples) else 0
+        table = np.empty((len(ROLLER_ROWS), len(samples), z))
+        for b, r in enumerate(samples):
+            if r.bearing_index != b:
+                raise ValueError(f"rollers[{b}].bearing_index = {r.bearing_index}: expected "
+                                 f"{b} (the samples in bearing order)")
+            try:
+                table[:, b] = [getattr(r, name) for name in ROLLER_ROWS]
+            except ValueError:
+                raise ValueError(f"rollers[{b}]: arrays of "
+                                 f"{[len(getattr(r, n)) for n in ROLLER_ROWS]} rollers, "
+                                 f"expected {z} each (rollers[0]'s count)") from None
+        return cls(table)
+
+    @property
+    def roller_count(self) -> int:
+        """Rollers per bearing, Z."""
+        return int(self.table.shape[2])
+
+    def __len__(self) -> int:
+        return int(self.table.shape[1])
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[b] for b in range(len(self))[index]]
+        b = operator.index(index)
+        n = len(self)
+        if b < 0:
+            b += n
+        if not 0 <= b < n:
+            raise IndexError(f"bearing {index}: the table has {n} bearings")
+        return RollerStatesSample(b, *self.table[:, b])
+
+    def roller(self, bearing: int, roller: int) -> np.ndarray:
+        """The ROLLER_ROWS values of one roller of one bearing, shape (len(ROLLER_ROWS),)
+        (a view: rad, N, m, m, N/m, N/m, 1)."""
+        return self.table[:, bearing, roller]
+
+    def __repr__(self) -> str:
+        return f"RollerTable({len(self)} bearings x {self.roller_count} rollers)"
+
+
 @dataclass(frozen=True)
 class BearingForcesSample:
     """Bearing model answer for one step.
@@ -120,8 +215,8 @@ class BearingForcesSample:
         m.
     max_contact_force : ndarray, shape (n,)
         N.
-    rollers : list of RollerStatesSample or None
-        Per-roller detail when requested.
+    rollers : sequence of RollerStatesSample (a :class:`RollerTable`) or None
+        Per-roller detail when requested, one per bearing.
     max_contact_force_gradient : ndarray, shape (n, 3), or None
         Derivatives of ``max_contact_force`` (the most loaded roller's contact force)
         with respect to the seat y, z and the shaft angle, N/m, N/m, N/rad; the
@@ -139,7 +234,7 @@ class BearingForcesSample:
     film_converged: np.ndarray
     min_film_thickness: np.ndarray
     max_contact_force: np.ndarray
-    rollers: Optional[list[RollerStatesSample]] = None
+    rollers: Optional[Sequence[RollerStatesSample]] = None
     max_contact_force_gradient: Optional[np.ndarray] = None
 
 

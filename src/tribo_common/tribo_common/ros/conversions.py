@@ -15,7 +15,7 @@ import numpy as np
 from tribo_interfaces.msg import BearingForces, BearingKinematics, RollerStatesStamped
 
 from tribo_common.bearing_exchange import (ROLLER_ROWS, BearingForcesSample,
-                                           BearingKinematicsSample, RollerStatesSample)
+                                           BearingKinematicsSample, RollerTable)
 from tribo_common.ros.stamps import set_stamp, stamp_from_time
 
 def to_float_array(values) -> array.array:
@@ -82,11 +82,13 @@ def kinematics_from_msg(msg: BearingKinematics) -> BearingKinematicsSample:
 
 def fill_roller_table(msg, rollers) -> None:
     """Set ``roller_count`` and ``roller_table`` of a ``BearingForces`` or
-    ``RollerStatesStamped`` from per-bearing samples (ros_protocol.md 14.13).
+    ``RollerStatesStamped`` from the per-bearing roller states (ros_protocol.md 14.13).
 
     The table is ROLLER_ROWS x bearings x Z, row-major: one buffer, one array field
     (a nested message per bearing cost rclpy a Python object and seven arrays on each
-    side). None or [] leaves (or makes) it empty with ``roller_count`` 0.
+    side). A :class:`RollerTable` (what the bearing model returns) is copied as it is;
+    per-bearing samples are packed first. None or [] leaves (or makes) it empty with
+    ``roller_count`` 0.
 
     Raises
     ------
@@ -98,24 +100,15 @@ def fill_roller_table(msg, rollers) -> None:
             msg.roller_count = 0
             msg.roller_table = array.array("d")
         return
-    z = len(rollers[0].angle)
-    table = np.empty((len(ROLLER_ROWS), len(rollers), z))
-    for b, r in enumerate(rollers):
-        if r.bearing_index != b:
-            raise ValueError(f"rollers[{b}].bearing_index = {r.bearing_index}: expected {b}"
-                             " (the samples in bearing order)")
-        try:
-            table[:, b] = [getattr(r, name) for name in ROLLER_ROWS]
-        except ValueError:
-            raise ValueError(f"rollers[{b}]: arrays of {[len(getattr(r, n)) for n in ROLLER_ROWS]}"
-                             f" rollers, expected {z} each (rollers[0]'s count)") from None
-    msg.roller_count = z
-    msg.roller_table = array.array("d", table.tobytes())
+    table = RollerTable.from_samples(rollers)
+    msg.roller_count = table.roller_count
+    msg.roller_table = array.array("d", table.table.tobytes())
 
 
-def rollers_from_table(msg, n_bearings: int | None = None) -> list[RollerStatesSample] | None:
-    """Per-bearing :class:`RollerStatesSample` list of a message's ``roller_table``
-    (None when ``roller_count`` is 0); the samples' arrays are views of one copy.
+def rollers_from_table(msg, n_bearings: int | None = None) -> RollerTable | None:
+    """The :class:`RollerTable` of a message's ``roller_table`` (None when
+    ``roller_count`` is 0): one copy of the buffer, no per-bearing sample until one is
+    indexed.
 
     Parameters
     ----------
@@ -138,8 +131,7 @@ def rollers_from_table(msg, n_bearings: int | None = None) -> list[RollerStatesS
     if n < 1 or table.size != rows * n * z:
         raise ValueError(f"roller_table: {table.size} values, expected {rows} rows x {n} "
                          f"bearings x roller_count {z}")
-    table = table.reshape(rows, n, z)
-    return [RollerStatesSample(b, *table[:, b]) for b in range(n)]
+    return RollerTable(table.reshape(rows, n, z))
 
 
 def forces_to_msg(f: BearingForcesSample, time: float = 0.0,
