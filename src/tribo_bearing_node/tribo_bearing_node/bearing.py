@@ -16,8 +16,7 @@ from tribo_common.bearing_exchange import (ROLLER_ROWS, STATUS_NOT_CONVERGED, ST
 from .kernel_layout import MODEL_CODES, pack_kernel_params
 from .kinematics_input import one_state, state_arrays, state_matrix
 from .parameters import BearingParameters
-from .race_force import (OUT_LENGTH, R_ANGLE, R_DELTA, R_H, R_KC, R_KEHL, R_LAMBDA, R_Q,
-                         ROLLER_COLUMNS, evaluate_bearing, evaluate_bearings,
+from .race_force import (OUT_LENGTH, ROLLER_COLUMNS, evaluate_bearing, evaluate_bearings,
                          evaluate_bearings_rollers, evaluate_rollers)
 
 
@@ -143,10 +142,7 @@ def roller_table(tab: np.ndarray) -> RollerTable:
 
 
 def _roller_sample(i: int, tab: np.ndarray) -> RollerStatesSample:
-    """RollerStatesSample of bearing ``i`` from its (Z, 11) roller table: the columns
-    become the rows of one contiguous copy, and the fields are views of those rows."""
-    cols = tab.T.copy()
-    return RollerStatesSample(bearing_index=i, angle=cols[R_ANGLE], contact_force=cols[R_Q],
-                              film_thickness=cols[R_H], deformation=cols[R_DELTA],
-                              contact_stiffness=cols[R_KC], film_stiffness=cols[R_KEHL],
-                              lambda_ratio=cols[R_LAMBDA])
+    """RollerStatesSample of bearing ``i`` from its (Z, 11) roller table: the
+    ROLLER_ROWS columns (the mapping of :func:`roller_table`) become the rows of one
+    contiguous copy, and the fields are views of those rows."""
+    return RollerStatesSample(i, *tab.T[_ROW_COLUMNS])
