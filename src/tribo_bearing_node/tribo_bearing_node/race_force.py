@@ -170,19 +170,53 @@ def _roller_trig(j: int, cph: float, sph: float, p: np.ndarray) -> tuple[float, 
     return cph * c0 - sph * s0, sph * c0 + cph * s0
 
 
-@njit(cache=True, error_model="numpy")
-def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
-                     angle: float, p: np.ndarray, crown: np.ndarray,
-                     slice_x: np.ndarray, out: np.ndarray) -> None:
-    """Race force, tangent stiffness and damping of one bearing (module docstring).
-
-    Writes the 17 entries of ``out`` (see ``OUT_FIELDS``); returns nothing.
-    """
-    nz = int(p[P_Z])
-    ctx = film_context(p, speed)
+@njit(cache=True, error_model="numpy", inline="always")
+def _cage_trig(angle: float, p: np.ndarray) -> tuple[float, float]:
+    """cos and sin of the cage term phi = theta_0 + angle (1 - D/d_m)/2 (rad)."""
     phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
-    cph = math.cos(phi)
-    sph = math.sin(phi)
+    return math.cos(phi), math.sin(phi)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _film_solutions(y: float, z: float, cph: float, sph: float, ctx, p: np.ndarray,
+                    crown: np.ndarray) -> np.ndarray:
+    """Pass 1: the film-load solution of every roller (``solve_film_load`` at
+    s_j = a_j/2 - C), a (Z, N_SOLUTION) table: Q, delta, h, K_c, dK_c, h', h'',
+    iterations, converged (1.0/0.0). The rollers are independent of each other; in a
+    loop of their own the processor overlaps consecutive rollers' iterations (module
+    notes)."""
+    nz = int(p[P_Z])
+    sol = np.empty((nz, N_SOLUTION))
+    for j in range(nz):
+        ct, st = _roller_trig(j, cph, sph, p)
+        q, delta, h, k, dk, h1, h2, it, conv = solve_film_load(
+            0.5 * (z * ct + y * st) - p[P_CLEARANCE], ctx, p, crown)
+        sol[j, 0] = q
+        sol[j, 1] = delta
+        sol[j, 2] = h
+        sol[j, 3] = k
+        sol[j, 4] = dk
+        sol[j, 5] = h1
+        sol[j, 6] = h2
+        sol[j, 7] = it
+        sol[j, 8] = 1.0 if conv else 0.0
+    return sol
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _solved_roller(sol: np.ndarray, j: int, adot: float, p: np.ndarray):
+    """:func:`roller_force` of roller ``j`` from its row of ``sol`` (the returns of
+    :func:`roller_state`)."""
+    return roller_force(sol[j, 0], sol[j, 1], sol[j, 2], sol[j, 3], sol[j, 4], sol[j, 5],
+                        sol[j, 6], int(sol[j, 7]), sol[j, 8] == 1.0, adot, p)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _race_sums(y: float, z: float, ydot: float, zdot: float, cph: float, sph: float,
+               sol: np.ndarray, p: np.ndarray, out: np.ndarray) -> None:
+    """Pass 2: the roller forces, their derivatives and the sums, in roller order,
+    into the 17 entries of ``out`` (``OUT_FIELDS``)."""
+    nz = int(p[P_Z])
     fy = 0.0
     fz = 0.0
     kyy = 0.0
@@ -198,29 +232,10 @@ def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
     gq_y = 0.0                          # dQ/d(y, z, angle) of the most loaded roller
     gq_z = 0.0
     gq_a = 0.0
-    # pass 1: the rollers' film-load solutions, independent of each other; in a loop of
-    # their own the processor overlaps consecutive rollers' iterations (module notes)
-    sol = np.empty((nz, N_SOLUTION))
-    for j in range(nz):
-        ct, st = _roller_trig(j, cph, sph, p)
-        q, delta, h, k, dk, h1, h2, it, conv = solve_film_load(
-            0.5 * (z * ct + y * st) - p[P_CLEARANCE], ctx, p, crown)
-        sol[j, 0] = q
-        sol[j, 1] = delta
-        sol[j, 2] = h
-        sol[j, 3] = k
-        sol[j, 4] = dk
-        sol[j, 5] = h1
-        sol[j, 6] = h2
-        sol[j, 7] = it
-        sol[j, 8] = 1.0 if conv else 0.0
-    # pass 2: roller forces, their derivatives and the sums, in roller order
     for j in range(nz):
         ct, st = _roller_trig(j, cph, sph, p)
         adot = zdot * ct + ydot * st
-        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_force(
-            sol[j, 0], sol[j, 1], sol[j, 2], sol[j, 3], sol[j, 4], sol[j, 5], sol[j, 6],
-            int(sol[j, 7]), sol[j, 8] == 1.0, adot, p)
+        force, dfa, dfad, q, delta, h, k, ka, it, conv = _solved_roller(sol, j, adot, p)
         fy -= force * st
         fz -= force * ct
         kyy += dfa * st * st
@@ -259,34 +274,17 @@ def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
     out[16] = gq_a
 
 
-@njit(cache=True, error_model="numpy")
-def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
-                     angle: float, p: np.ndarray, crown: np.ndarray,
-                     slice_x: np.ndarray, rollers: np.ndarray) -> None:
-    """Per-roller states of one bearing into ``rollers`` (shape (Z, 11), ROLLER_COLUMNS).
-
-    Uses the same per-roller function as :func:`evaluate_bearing`, so the table
-    is consistent with the race force bit for bit. Columns (SI): angle theta_j in
-    [0, 2 pi) (rad), Q (N), h_c (m; 0 dry), delta (m; negative = gap of a separated
-    roller), K_c = dQ/d(delta) (N/m), K_EHL = -dQ/dh_c of the Dowson-Toyoda law at
-    Q = 10 Q/h_DT(Q) (N/m, positive; 0 without film or load), lambda = h_c/roughness,
-    roller force P = max(Q + F_d, 0) (N), dQ/da (N/m), film iterations, converged.
-    With a load-dependent film correction (lubricant.thermal = gupta or
-    lubricant.starvation) K_EHL = -dQ/dh_c of the corrected law.
-    The first seven are the fields of ``RollerStatesSample``.
-    """
-    nz = int(p[P_Z])
-    ctx = film_context(p, speed)
-    phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
-    cph = math.cos(phi)
-    sph = math.sin(phi)
+@njit(cache=True, error_model="numpy", inline="always")
+def _roller_rows(ydot: float, zdot: float, cph: float, sph: float, ctx, sol: np.ndarray,
+                 p: np.ndarray, rollers: np.ndarray) -> None:
+    """The per-roller table (Z, 11; ``ROLLER_COLUMNS``) from the film-load solutions
+    ``sol``: the arithmetic of :func:`roller_state` per roller, so the table is
+    consistent with the race force of the same solutions bit for bit."""
     rough = p[P_ROUGHNESS]
-    for j in range(nz):
+    for j in range(int(p[P_Z])):
         ct, st = _roller_trig(j, cph, sph, p)
-        a = z * ct + y * st
         adot = zdot * ct + ydot * st
-        force, dfa, dfad, q, delta, h, k, ka, it, conv = roller_state(
-            a, adot, ctx, p, crown)
+        force, dfa, dfad, q, delta, h, k, ka, it, conv = _solved_roller(sol, j, adot, p)
         th = math.atan2(st, ct)
         if th < 0.0:
             th += 2.0 * math.pi
@@ -306,6 +304,45 @@ def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
 
 
 @njit(cache=True, error_model="numpy")
+def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
+                     angle: float, p: np.ndarray, crown: np.ndarray,
+                     slice_x: np.ndarray, out: np.ndarray) -> None:
+    """Race force, tangent stiffness and damping of one bearing (module docstring):
+    the rollers' film-load solutions (pass 1), then their forces and the sums
+    (pass 2).
+
+    Writes the 17 entries of ``out`` (see ``OUT_FIELDS``); returns nothing.
+    """
+    ctx = film_context(p, speed)
+    cph, sph = _cage_trig(angle, p)
+    sol = _film_solutions(y, z, cph, sph, ctx, p, crown)
+    _race_sums(y, z, ydot, zdot, cph, sph, sol, p, out)
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
+                     angle: float, p: np.ndarray, crown: np.ndarray,
+                     slice_x: np.ndarray, rollers: np.ndarray) -> None:
+    """Per-roller states of one bearing into ``rollers`` (shape (Z, 11), ROLLER_COLUMNS).
+
+    From the same film-load solutions and per-roller arithmetic as
+    :func:`evaluate_bearing`, so the table is consistent with the race force bit for
+    bit. Columns (SI): angle theta_j in
+    [0, 2 pi) (rad), Q (N), h_c (m; 0 dry), delta (m; negative = gap of a separated
+    roller), K_c = dQ/d(delta) (N/m), K_EHL = -dQ/dh_c of the Dowson-Toyoda law at
+    Q = 10 Q/h_DT(Q) (N/m, positive; 0 without film or load), lambda = h_c/roughness,
+    roller force P = max(Q + F_d, 0) (N), dQ/da (N/m), film iterations, converged.
+    With a load-dependent film correction (lubricant.thermal = gupta or
+    lubricant.starvation) K_EHL = -dQ/dh_c of the corrected law.
+    The first seven are the fields of ``RollerStatesSample``.
+    """
+    ctx = film_context(p, speed)
+    cph, sph = _cage_trig(angle, p)
+    sol = _film_solutions(y, z, cph, sph, ctx, p, crown)
+    _roller_rows(ydot, zdot, cph, sph, ctx, sol, p, rollers)
+
+
+@njit(cache=True, error_model="numpy")
 def evaluate_bearings(state, p, crown, slice_x, out):
     """``evaluate_bearing`` for every column of ``state`` (6 x n: y, z, ydot, zdot,
     speed, angle), into ``out`` (n x OUT_LENGTH). Same kernel, same arithmetic:
@@ -319,12 +356,16 @@ def evaluate_bearings(state, p, crown, slice_x, out):
 def evaluate_bearings_rollers(state, p, crown, slice_x, out, rollers):
     """:func:`evaluate_bearings` and the per-roller table of every bearing in one call:
     ``rollers[i]`` (shape (Z, 11), ROLLER_COLUMNS) = :func:`evaluate_rollers` of column
-    i. Same kernels: the outputs are those of the separate calls bit for bit."""
+    i. Each bearing's rollers are solved once for both (the film-load solutions of
+    :func:`evaluate_bearing`'s pass 1); the same arithmetic as the separate calls, so
+    the outputs are theirs bit for bit."""
     for i in range(state.shape[1]):
-        evaluate_bearing(state[0, i], state[1, i], state[2, i], state[3, i], state[4, i],
-                         state[5, i], p, crown, slice_x, out[i])
-        evaluate_rollers(state[0, i], state[1, i], state[2, i], state[3, i], state[4, i],
-                         state[5, i], p, crown, slice_x, rollers[i])
+        y, z, ydot, zdot = state[0, i], state[1, i], state[2, i], state[3, i]
+        ctx = film_context(p, state[4, i])
+        cph, sph = _cage_trig(state[5, i], p)
+        sol = _film_solutions(y, z, cph, sph, ctx, p, crown)   # once for both
+        _race_sums(y, z, ydot, zdot, cph, sph, sol, p, out[i])
+        _roller_rows(ydot, zdot, cph, sph, ctx, sol, p, rollers[i])
 
 
 # these kernels inline jitted functions of the package's other modules (film, contact,

@@ -11,11 +11,12 @@ from numba import njit
 
 import tribo_bearing_node
 from tribo_bearing_node.bearing import BearingModel
-from tribo_bearing_node.film_load import film_context
-from tribo_bearing_node.kernel_layout import P_CAGE_RATIO, P_THETA0, P_TRIG, P_Z
-from tribo_bearing_node.race_force import (OUT_LENGTH, R_ANGLE, R_DELTA, R_H, R_KA, R_KC, R_KEHL,
-                                          R_LAMBDA, R_P, R_Q, evaluate_bearing,
-                                          roller_state)
+from tribo_bearing_node.film_load import film_context, film_stiffness
+from tribo_bearing_node.kernel_layout import P_CAGE_RATIO, P_ROUGHNESS, P_THETA0, P_TRIG, P_Z
+from tribo_bearing_node.race_force import (OUT_LENGTH, R_ANGLE, R_CONV, R_DELTA, R_H, R_KA,
+                                          R_KC, R_KEHL, R_LAMBDA, R_P, R_Q, ROLLER_COLUMNS,
+                                          evaluate_bearing, evaluate_bearings_rollers,
+                                          evaluate_rollers, roller_state)
 from tribo_common.numba_cache import invalidate_if_changed
 from tribo_common.bearing_exchange import (STATUS_NOT_CONVERGED, STATUS_OK,
                                           BearingKinematicsSample)
@@ -343,9 +344,11 @@ def test_model_and_index_are_validated(params):
 
 
 @njit(cache=True, error_model="numpy")
-def _one_pass(y, z, ydot, zdot, speed, angle, p, crown, out):
-    """Reference: the race force and tangents summed in one pass of roller_state per
-    roller (the kernel before its two-pass form), the sums in roller order."""
+def _one_pass(y, z, ydot, zdot, speed, angle, p, crown, out, tab):
+    """Reference: one roller_state call per roller, the film law solved for each roller
+    on its own (the kernels before their two-pass form): the race force and tangents
+    summed in roller order into ``out`` (10) and the per-roller table into ``tab``
+    (Z x 11, columns ROLLER_COLUMNS)."""
     ctx = film_context(p, speed)
     phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
     cph, sph = math.cos(phi), math.sin(phi)
@@ -364,20 +367,36 @@ def _one_pass(y, z, ydot, zdot, speed, angle, p, crown, out):
         acc[5] += dfad * st * st
         acc[6] += dfad * st * ct
         acc[7] += dfad * ct * ct
+        th = math.atan2(st, ct)
+        tab[j, 0] = th + 2.0 * math.pi if th < 0.0 else th
+        tab[j, 1] = q
+        tab[j, 2] = h
+        tab[j, 3] = delta
+        tab[j, 4] = k
+        tab[j, 5] = film_stiffness(q, h, ctx)
+        tab[j, 6] = h / p[P_ROUGHNESS]
+        tab[j, 7] = force
+        tab[j, 8] = ka
+        tab[j, 9] = it
+        tab[j, 10] = 1.0 if conv else 0.0
     out[:] = [acc[0], acc[1], acc[2], acc[3], acc[3], acc[4], acc[5], acc[6], acc[6], acc[7]]
 
 
-# it inlines the package's kernels: rebuild its cache when they change (numba_cache rule 2)
-invalidate_if_changed(_one_pass, sorted(Path(tribo_bearing_node.__file__).parent.glob("*.py")))
-
-
-@pytest.mark.parametrize("kind, sections", [
+#: Bearing models for the kernel comparisons: both models, the film corrections, a
+#: crowned roller with the exact Lundberg law.
+KERNEL_VARIANTS = [
     ("lubricated", {}),
     ("dry", {}),
     ("lubricated", {"lubricant": {"thermal": "gupta", "starvation": "chevalier"}}),
     ("lubricated", {"contact": {"crown": "circular", "crown_drop": 5e-6,
                                 "load_deflection": "lundberg"}}),
-])
+]
+
+# it inlines the package's kernels: rebuild its cache when they change (numba_cache rule 2)
+invalidate_if_changed(_one_pass, sorted(Path(tribo_bearing_node.__file__).parent.glob("*.py")))
+
+
+@pytest.mark.parametrize("kind, sections", KERNEL_VARIANTS)
 def test_two_pass_kernel_equals_one_pass_of_roller_state(make_model, kind, sections):
     model = make_model(kind, **sections)
     p, crown = model.kernel_params, model.kernel_crown
@@ -386,5 +405,29 @@ def test_two_pass_kernel_equals_one_pass_of_roller_state(make_model, kind, secti
         out = np.empty(OUT_LENGTH)
         evaluate_bearing(y, z, yd, zd, W, angle, p, crown, model.kernel_slice_x, out)
         ref = np.empty(10)
-        _one_pass(y, z, yd, zd, W, angle, p, crown, ref)
+        _one_pass(y, z, yd, zd, W, angle, p, crown, ref, np.empty((model.roller_count, 11)))
         assert np.array_equal(out[:10], ref), (out[:10], ref)
+
+
+@pytest.mark.parametrize("kind, sections", KERNEL_VARIANTS)
+def test_roller_tables_equal_one_roller_state_per_roller(make_model, kind, sections):
+    # the table kernels reuse the race force's film-load solutions (pass 1); every column
+    # equals that of the roller solved on its own, and the one-call kernel (race forces
+    # and tables of every bearing) gives each bearing's race force and table bit for bit
+    model = make_model(kind, **sections)
+    p, crown, sx = model.kernel_params, model.kernel_crown, model.kernel_slice_x
+    nz, nc = model.roller_count, len(ROLLER_COLUMNS)
+    states = np.array([[1e-6, 3e-6, 0.01, -0.02, W, 0.3], [-2e-6, 4e-6, 0.0, 0.05, W, 1.7],
+                       [0.0, 0.0, 0.0, 0.0, 0.5 * W, 0.0]]).T.copy()
+    out, tabs = np.empty((3, OUT_LENGTH)), np.empty((3, nz, nc))
+    evaluate_bearings_rollers(states, p, crown, sx, out, tabs)
+    for i, (y, z, yd, zd, w, angle) in enumerate(states.T):
+        ref, tab, alone = np.empty((nz, nc)), np.empty((nz, nc)), np.empty(OUT_LENGTH)
+        _one_pass(y, z, yd, zd, w, angle, p, crown, np.empty(10), ref)
+        evaluate_rollers(y, z, yd, zd, w, angle, p, crown, sx, tab)
+        evaluate_bearing(y, z, yd, zd, w, angle, p, crown, sx, alone)
+        assert np.array_equal(tab, ref), (kind, i)
+        assert np.array_equal(tabs[i], ref), (kind, i)
+        assert np.array_equal(out[i], alone), (kind, i)
+        assert np.isfinite(ref).all() and set(ref[:, R_CONV]) <= {0.0, 1.0}
+    assert tabs[:2, :, R_Q].max() > 0.0     # loaded rollers in the displaced states
