@@ -171,13 +171,6 @@ def _roller_trig(j: int, cph: float, sph: float, p: np.ndarray) -> tuple[float, 
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _cage_trig(angle: float, p: np.ndarray) -> tuple[float, float]:
-    """cos and sin of the cage term phi = theta_0 + angle (1 - D/d_m)/2 (rad)."""
-    phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
-    return math.cos(phi), math.sin(phi)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def _film_solutions(y: float, z: float, cph: float, sph: float, ctx, p: np.ndarray,
                     crown: np.ndarray) -> np.ndarray:
     """Pass 1: the film-load solution of every roller (``solve_film_load`` at
@@ -201,6 +194,20 @@ def _film_solutions(y: float, z: float, cph: float, sph: float, ctx, p: np.ndarr
         sol[j, 7] = it
         sol[j, 8] = 1.0 if conv else 0.0
     return sol
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _solved_bearing(y: float, z: float, speed: float, angle: float, p: np.ndarray,
+                    crown: np.ndarray):
+    """What the race sums and the roller table of one bearing state start from: the
+    film context at ``speed`` (rad/s), cos and sin of the cage term
+    phi = theta_0 + angle (1 - D/d_m)/2 (rad), and the rollers' film-load solutions
+    (:func:`_film_solutions`, pass 1). Returns (ctx, cos phi, sin phi, sol)."""
+    ctx = film_context(p, speed)
+    phi = p[P_THETA0] + angle * p[P_CAGE_RATIO]
+    cph = math.cos(phi)
+    sph = math.sin(phi)
+    return ctx, cph, sph, _film_solutions(y, z, cph, sph, ctx, p, crown)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -313,9 +320,7 @@ def evaluate_bearing(y: float, z: float, ydot: float, zdot: float, speed: float,
 
     Writes the 17 entries of ``out`` (see ``OUT_FIELDS``); returns nothing.
     """
-    ctx = film_context(p, speed)
-    cph, sph = _cage_trig(angle, p)
-    sol = _film_solutions(y, z, cph, sph, ctx, p, crown)
+    ctx, cph, sph, sol = _solved_bearing(y, z, speed, angle, p, crown)
     _race_sums(y, z, ydot, zdot, cph, sph, sol, p, out)
 
 
@@ -327,8 +332,7 @@ def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
 
     From the same film-load solutions and per-roller arithmetic as
     :func:`evaluate_bearing`, so the table is consistent with the race force bit for
-    bit. Columns (SI): angle theta_j in
-    [0, 2 pi) (rad), Q (N), h_c (m; 0 dry), delta (m; negative = gap of a separated
+    bit. Columns (SI): angle theta_j in [0, 2 pi) (rad), Q (N), h_c (m; 0 dry), delta (m; negative = gap of a separated
     roller), K_c = dQ/d(delta) (N/m), K_EHL = -dQ/dh_c of the Dowson-Toyoda law at
     Q = 10 Q/h_DT(Q) (N/m, positive; 0 without film or load), lambda = h_c/roughness,
     roller force P = max(Q + F_d, 0) (N), dQ/da (N/m), film iterations, converged.
@@ -336,9 +340,7 @@ def evaluate_rollers(y: float, z: float, ydot: float, zdot: float, speed: float,
     lubricant.starvation) K_EHL = -dQ/dh_c of the corrected law.
     The first seven are the fields of ``RollerStatesSample``.
     """
-    ctx = film_context(p, speed)
-    cph, sph = _cage_trig(angle, p)
-    sol = _film_solutions(y, z, cph, sph, ctx, p, crown)
+    ctx, cph, sph, sol = _solved_bearing(y, z, speed, angle, p, crown)
     _roller_rows(ydot, zdot, cph, sph, ctx, sol, p, rollers)
 
 
@@ -361,9 +363,7 @@ def evaluate_bearings_rollers(state, p, crown, slice_x, out, rollers):
     the outputs are theirs bit for bit."""
     for i in range(state.shape[1]):
         y, z, ydot, zdot = state[0, i], state[1, i], state[2, i], state[3, i]
-        ctx = film_context(p, state[4, i])
-        cph, sph = _cage_trig(state[5, i], p)
-        sol = _film_solutions(y, z, cph, sph, ctx, p, crown)   # once for both
+        ctx, cph, sph, sol = _solved_bearing(y, z, state[4, i], state[5, i], p, crown)
         _race_sums(y, z, ydot, zdot, cph, sph, sol, p, out[i])
         _roller_rows(ydot, zdot, cph, sph, ctx, sol, p, rollers[i])
 

@@ -405,7 +405,8 @@ def test_two_pass_kernel_equals_one_pass_of_roller_state(make_model, kind, secti
         out = np.empty(OUT_LENGTH)
         evaluate_bearing(y, z, yd, zd, W, angle, p, crown, model.kernel_slice_x, out)
         ref = np.empty(10)
-        _one_pass(y, z, yd, zd, W, angle, p, crown, ref, np.empty((model.roller_count, 11)))
+        _one_pass(y, z, yd, zd, W, angle, p, crown, ref,
+                  np.empty((model.roller_count, len(ROLLER_COLUMNS))))
         assert np.array_equal(out[:10], ref), (out[:10], ref)
 
 
