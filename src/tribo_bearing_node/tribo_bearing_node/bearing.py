@@ -131,6 +131,20 @@ class BearingModel:
         return _roller_sample(int(i), tab)
 
 
+def compile_kernels(params: BearingParameters) -> None:
+    """Compile (or load from numba's cache) every bearing kernel a request can reach:
+    both models, with and without roller states (the bearing service's warm-up, and
+    the first step of :mod:`tribosim.kernels`)."""
+    z = np.zeros(2)
+    kin = BearingKinematicsSample(0, 0.0, z, z, z, z, np.full(2, 100.0), z)
+    for name in MODEL_CODES:
+        model = BearingModel(params, model=name)
+        for want_rollers in (False, True):
+            model.compute(kin, want_rollers=want_rollers)
+        model.evaluate(0.0, 0.0, 0.0, 0.0, 100.0, 0.0)
+        model.rollers_table(0.0, 0.0, 0.0, 0.0, 100.0, 0.0)
+
+
 #: The kernel's roller-table columns (``ROLLER_COLUMNS``) of the ROLLER_ROWS, in order.
 _ROW_COLUMNS = [ROLLER_COLUMNS.index(name) for name in ROLLER_ROWS]
 

@@ -364,7 +364,7 @@ def roller_contact(delta: float, tilt: float, crown: np.ndarray, x: np.ndarray,
     return q, mom, k, dk, kt, ktt
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def roller_load(base: float, extra: float, crown: np.ndarray, profile: int, law: int,
                 coef: float, pi_e: float, active_length: float, ln_2l: float,
                 ln_fit_l: float) -> tuple[float, float, float]:

@@ -93,6 +93,10 @@ starvation h < h_oil at every load, so a roller with s + h_oil <= c_min carries 
 load. The isothermal, flooded path is kept separate in the code so that its
 arithmetic, and the preset's results, are unchanged bit for bit.
 
+Code: :func:`film_load_solutions` solves every roller of a bearing in one call, one
+loop per case (dry, power law, corrected law) with the case's iteration inlined there
+once; :func:`solve_film_load` is its one-roller form (docs/design/compilation.md 19.2).
+
 Units: SI (m, N, N/m).
 """
 from __future__ import annotations
@@ -207,7 +211,7 @@ def universal_log_x(sigma: float) -> float:
             + (10.0 * t3 - 15.0 * t4 + 6.0 * t5) * _TABLE[i + 1, 0])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _corrected_law_z(lnq: float, z: float, ln_a: float, cg: float,
                      k_oil: float) -> tuple[float, float, float]:
     """:func:`corrected_film_log_lnq` for the starvation exponent 2, given z = Q^0.1."""
@@ -240,7 +244,7 @@ def _corrected_law_z(lnq: float, z: float, ln_a: float, cg: float,
     return ln_h, n, dn
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def corrected_film_log_lnq(lnq: float, ln_a: float, cg: float, ln_h_oil: float,
                            gamma: float, k_oil: float) -> tuple[float, float, float]:
     """:func:`corrected_film_log` from ln Q alone (the kernel's form, fewest exp/log).
@@ -367,7 +371,7 @@ def film_context(p: np.ndarray, speed: float):
             k_oil, z_scale)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def corrected_film_log(lnq: float, q: float, ln_a: float, cg: float, ln_h_oil: float,
                        gamma: float) -> tuple[float, float, float]:
     """Corrected film law in logarithms: ln h(Q), n = d ln h/d ln Q, dn/d ln Q.
@@ -464,7 +468,7 @@ def _eval_corrected(v, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e
     return r, dr, d2r, e, 0.0, lnq, q, k, dk, g, n, dn
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _limited(step, limit):
     """``step`` limited to +-``limit`` (the iteration's largest move: MAX_STEP in ln h or
     ln d, MAX_STEP_U in ln Q^0.1)."""
@@ -475,7 +479,7 @@ def _limited(step, limit):
     return step
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _halley_step(r, dr, d2r):
     """Newton step -r/r' with Halley's correction where it is moderate, limited to MAX_STEP."""
     step = -r / dr
@@ -485,7 +489,7 @@ def _halley_step(r, dr, d2r):
     return _limited(step, MAX_STEP)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _halley_step_one_division(r, dr, d2r):
     """:func:`_halley_step` with a single division: with D = 2 r'^2 - r r'', Halley's
     step -r/(r' (1 - r r''/(2 r'^2))) is -2 r r'/D, used where 1/2 < D/(2 r'^2) < 2."""
@@ -498,7 +502,7 @@ def _halley_step_one_division(r, dr, d2r):
     return _limited(step, MAX_STEP)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _flooded_start_step(v, lx, sigma, in_zone, ln_scale, ln_kflat, z_scale, ln_a, cg,
                         ln_h_oil, gamma, k_oil):
     """First Halley step of the corrected iteration from the flooded start, for a
@@ -557,12 +561,19 @@ def _solve_corrected(v, v_lo, v_hi, b, s, fast, c0, ln_kflat, crown, profile, la
     it = 0
     conv = False
     tol2 = tol * tol
-    r, dr, d2r, e, d, lnq, q, k, dk, g, n, dn = _eval_corrected(
-        v, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e, la, ln2l, lnfit,
-        ln_a, cg, ln_h_oil, gamma, k_oil)
-    lnq_prev = lnq
-    dn_prev = dn
-    while it < max_iter:
+    lnq_prev = 0.0
+    dn_prev = 0.0
+    # one evaluation per pass (one inlined copy of _eval_corrected); the secant of dn
+    # starts from the first evaluation
+    while True:
+        r, dr, d2r, e, d, lnq, q, k, dk, g, n, dn = _eval_corrected(
+            v, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e, la, ln2l, lnfit,
+            ln_a, cg, ln_h_oil, gamma, k_oil)
+        if it == 0:
+            lnq_prev = lnq
+            dn_prev = dn
+        if it >= max_iter:
+            break
         if r < 0.0:
             v_lo = max(v_lo, v)
         elif r > 0.0:
@@ -602,13 +613,10 @@ def _solve_corrected(v, v_lo, v_hi, b, s, fast, c0, ln_kflat, crown, profile, la
         it += 1
         lnq_prev = lnq
         dn_prev = dn
-        r, dr, d2r, e, d, lnq, q, k, dk, g, n, dn = _eval_corrected(
-            v, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e, la, ln2l, lnfit,
-            ln_a, cg, ln_h_oil, gamma, k_oil)
     return e, g, d, lnq, q, k, dk, n, dn, it, conv
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def rational_film_law(z: float, film_coef: float, cg: float,
                       k_oil: float) -> tuple[float, float, float, float]:
     """Corrected film law in z = Q^0.1 (starvation exponent 2, or flooded) and the first
@@ -681,7 +689,7 @@ def rational_film_law(z: float, film_coef: float, cg: float,
     return h, a, b, c
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def rational_residual(z: float, lnd: float, sc: float, film_coef: float, cg: float,
                       k_oil: float):
     """Residual of the film-load coupling in u = ln z, z = Q^0.1, and its first three
@@ -714,7 +722,7 @@ def rational_residual(z: float, lnd: float, sc: float, film_coef: float, cg: flo
     return r, r1, r2, r3, h, a, b
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _householder_step(r: float, r1: float, r2: float, r3: float) -> float:
     """Householder's third-order step for r(u) = 0 (quartic convergence),
     -r (6 r'^2 - 3 r r'') / (6 r'^3 - 6 r r' r'' + r^2 r'''); Newton's -r/r' where that
@@ -726,7 +734,7 @@ def _householder_step(r: float, r1: float, r2: float, r3: float) -> float:
     return _limited(-r / r1, MAX_STEP_U)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _solve_rational_law(s, sc, lx, ln_scale, z_scale, film_coef, cg, k_oil, tol,
                         max_iter):
     """Film-load solve of a uniform-crown power-fit roller in the load zone with the
@@ -803,8 +811,259 @@ def _solve_rational_law(s, sc, lx, ln_scale, z_scale, film_coef, cg, k_oil, tol,
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _law_constants(p: np.ndarray):
+    """The contact law's constants of the kernel parameters, in :func:`.contact.roller_load`'s
+    order: (profile, law, power-fit coefficient, pi E', l_a, ln 2 l_a, ln of the fit length)."""
+    return (int(p[P_PROFILE]), int(p[P_LAW]), p[P_PF_COEF], p[P_PI_E], p[P_ACTIVE_LENGTH],
+            p[P_LN_2L], p[P_LN_FIT_L])
+
+
+@njit(cache=True, error_model="numpy")
+def _separate_rule(s: float, b: float, h_max: float, p: np.ndarray, crown: np.ndarray):
+    """The two edges of RULE_SEPARATE (module doc): with the film held at ``h_max`` (m)
+    below the cut-off load Q_cut, a roller with s + h_max <= c_min is separated
+    (edge 1) and one whose dry contact behind that layer carries at most Q_cut is that
+    contact (edge 2); otherwise (edge 0) the fixed point has h < h_max, i.e.
+    v < ln(s + h_max - b).
+
+    Returns (edge, Q N, delta m, K_c N/m, dK_c N/m^2, upper bound of v); the state
+    applies for edges 1 and 2, the bound for edge 0.
+    """
+    c_min = p[P_CROWN_MIN]
+    d1 = s + h_max
+    if d1 <= c_min:
+        return 1, 0.0, d1, 0.0, 0.0, 0.0
+    profile, law, coef, pi_e, la, ln2l, lnfit = _law_constants(p)
+    q1, k1, dk1 = roller_load(s, h_max, crown, profile, law, coef, pi_e, la, ln2l, lnfit)
+    if q1 <= p[P_CUTOFF_LOAD]:
+        return 2, q1, d1, k1, dk1, 0.0
+    return 0, 0.0, 0.0, 0.0, 0.0, math.log(d1 - b)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _isothermal_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
+    """:func:`solve_film_load` for the power law h = A Q^-0.1 with A > 0 (no
+    load-dependent correction): the bracketed Newton-Halley iteration in
+    v = ln(delta - b) (module doc). Same returns as :func:`solve_film_load`."""
+    ln_a, ln_scale, inv_scale, h_max = ctx[1], ctx[2], ctx[3], ctx[4]
+    profile, law, coef, pi_e, la, ln2l, lnfit = _law_constants(p)
+    c_min = p[P_CROWN_MIN]
+    v_lo = -math.inf
+    v_hi = math.inf
+    b = max(s, c_min)
+    if p[P_RULE] == RULE_SEPARATE:
+        edge, q1, d1, k1, dk1, v_hi = _separate_rule(s, b, h_max, p, crown)
+        if edge != 0:
+            return q1, d1, h_max, k1, dk1, 0.0, 0.0, 0, True
+
+    # start: the universal flat power-fit solution, crown by its mean drop
+    c_mean = p[P_CROWN_MEAN]
+    lx = universal_log_x((s - c_mean) * inv_scale)
+    tol = p[P_TOL]
+    max_iter = int(p[P_MAX_ITER])
+    fast = profile == PROFILE_UNIFORM and law == POWER_FIT
+    if s >= c_min:
+        v = ln_scale - GUESS_M * lx          # ln h = ln(delta0 x^-m), no cancellation
+    else:
+        ln_gap = ln_scale + lx
+        if ln_gap < -575.0:
+            # underflow guard (maintain_contact only): the load would be < ~1e-250 N
+            return 0.0, c_min, c_min - s, 0.0, 0.0, 0.0, 0.0, 0, True
+        if c_mean > c_min:
+            v = math.log(c_mean - c_min + math.exp(ln_gap))
+        else:
+            v = ln_gap
+    if v >= v_hi:
+        v = v_hi - 1.0e-3
+    c0 = crown[0]
+    ln_kflat = p[P_LN_KFLAT]
+    it = 0
+    conv = False
+    step = 0.0
+    # one evaluation per pass (one inlined copy of _eval): evaluate at v, stop after a
+    # step within tol or at the cap, else take the next step
+    while True:
+        r, dr, d2r, e, d, lnq, q, k, dk, g = _eval(v, b, s, fast, c0, ln_kflat, crown,
+                                                   profile, law, coef, pi_e, la, ln2l,
+                                                   lnfit, ln_a)
+        if it > 0 and (abs(step) <= tol or abs(step) <= 4.0e-16 * abs(v)):
+            conv = True
+            break
+        if it >= max_iter:
+            break
+        if r < 0.0:
+            v_lo = max(v_lo, v)
+        elif r > 0.0:
+            v_hi = min(v_hi, v)
+        else:
+            conv = True
+            break
+        # Halley's correction where it is safe (cubic convergence; Newton otherwise)
+        step = _halley_step(r, dr, d2r)
+        v_new = v + step
+        if v_new == v:
+            # the step is below the round-off of v: nothing left to improve
+            conv = True
+            break
+        # r < 0 gives v_lo = v < v_new, r > 0 gives v_new < v = v_hi, so when the
+        # step leaves the bracket both ends are finite and bisection is defined
+        if (v_new <= v_lo or v_new >= v_hi) and v_lo > -math.inf and v_hi < math.inf:
+            v_new = 0.5 * (v_lo + v_hi)
+        step = v_new - v
+        v = v_new
+        it += 1
+    delta = b + e
+    if fast:
+        q = math.exp(lnq)
+        inv_d = 1.0 / d
+        k = PF_EXPONENT * q * inv_d
+        dk = (PF_EXPONENT - 1.0) * k * inv_d
+    if q < TINY_LOAD:
+        return 0.0, delta, g, 0.0, 0.0, 0.0, 0.0, it, conv
+    h = g
+    h_q = h / q
+    h1 = DT_EXP_W * h_q
+    h2 = DT_EXP_W * (DT_EXP_W - 1.0) * h_q / q
+    return q, delta, h, k, dk, h1, h2, it, conv
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def corrected_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
+    """:func:`solve_film_load` for a load-dependent film law (Gupta et al.'s numerator,
+    Chevalier et al.'s starvation; ``ctx`` has ``corrected`` = 1): the rational law in
+    ln Q^0.1 (:func:`_solve_rational_law`) for a uniform-crown power-fit roller in the
+    load zone, else the bracketed Newton-Halley iteration of :func:`_solve_corrected`
+    (module doc). Same returns as :func:`solve_film_load`.
+
+    Inlined once, into :func:`film_load_solutions` (docs/design/compilation.md 19.2).
+    """
+    (film_coef, ln_a, ln_scale, inv_scale, h_max, corrected, cg, ln_h_oil, gamma, k_oil,
+     z_scale) = ctx
+    profile, law, coef, pi_e, la, ln2l, lnfit = _law_constants(p)
+    c_min = p[P_CROWN_MIN]
+    v_lo = -math.inf
+    v_hi = math.inf
+    b = max(s, c_min)
+    if p[P_RULE] == RULE_SEPARATE:
+        edge, q1, d1, k1, dk1, v_hi = _separate_rule(s, b, h_max, p, crown)
+        if edge != 0:
+            return q1, d1, h_max, k1, dk1, 0.0, 0.0, 0, True
+    if gamma > 0.0:
+        # starved: h < h_oil at every load, so no contact once s + h_oil <= c_min
+        # (the film cannot bridge a gap wider than the supplied layer)
+        h_oil = p[P_OIL_LAYER]
+        d1 = s + h_oil
+        if d1 <= c_min:
+            return 0.0, d1, h_oil, 0.0, 0.0, 0.0, 0.0, 0, True
+        # in the load zone (b = s) the bound delta - b < h_oil is v < ln h_oil: no log
+        v_hi = min(v_hi, ln_h_oil if b == s else math.log(d1 - b))
+
+    # start: the universal flat power-fit solution, crown by its mean drop
+    c_mean = p[P_CROWN_MEAN]
+    lx = universal_log_x((s - c_mean) * inv_scale)
+    tol = p[P_TOL]
+    max_iter = int(p[P_MAX_ITER])
+    fast = profile == PROFILE_UNIFORM and law == POWER_FIT
+    if fast and s >= c_min and max_iter > 0 and (gamma == 2.0 or gamma == 0.0):
+        # the rational law in z = Q^0.1, Householder steps in ln z (module doc)
+        return _solve_rational_law(s, s - crown[0], lx, ln_scale, z_scale, film_coef, cg,
+                                   k_oil, tol, max_iter)
+    if s >= c_min:
+        v = ln_scale - GUESS_M * lx          # ln h = ln(delta0 x^-m), no cancellation
+    else:
+        ln_gap = ln_scale + lx
+        if ln_gap < -575.0 and gamma == 0.0:
+            # underflow guard (maintain_contact only): the load would be < ~1e-250 N
+            return 0.0, c_min, c_min - s, 0.0, 0.0, 0.0, 0.0, 0, True
+        if c_mean > c_min:
+            v = math.log(c_mean - c_min + math.exp(ln_gap))
+        else:
+            v = ln_gap
+    it0 = 0
+    if fast and max_iter > 0 and v < v_hi:
+        # the first step from the flooded start needs no contact evaluation (a start
+        # beyond v_hi, a flooded film thicker than the oil layer, is held below v_hi
+        # instead: a starved film is close to the layer)
+        v = _flooded_start_step(v, lx, (s - c_mean) * inv_scale, s >= c_min, ln_scale,
+                                p[P_LN_KFLAT], z_scale, ln_a, cg, ln_h_oil, gamma, k_oil)
+        it0 = 1
+    if v >= v_hi:
+        v = v_hi - 1.0e-3
+    c0 = crown[0]
+    ln_kflat = p[P_LN_KFLAT]
+    e, g, d, lnq, q, k, dk, n, dn, it, conv = _solve_corrected(
+        v, v_lo, v_hi, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e, la,
+        ln2l, lnfit, ln_a, cg, ln_h_oil, gamma, k_oil, tol, max_iter - it0)
+    it += it0
+    delta = b + e
+    if fast:
+        q = math.exp(lnq)
+        inv_d = 1.0 / d
+        k = PF_EXPONENT * q * inv_d
+        dk = (PF_EXPONENT - 1.0) * k * inv_d
+    if q < TINY_LOAD:
+        return 0.0, delta, g, 0.0, 0.0, 0.0, 0.0, it, conv
+    h_q = g / q
+    # h' = n h/Q, h'' = (dn/d ln Q + n^2 - n) h/Q^2 of the corrected law
+    return q, delta, g, k, dk, n * h_q, (dn + n * n - n) * h_q / q, it, conv
+
+
+#: Entries of one roller's film-load solution (a row of :func:`film_load_solutions`):
+#: Q, delta, h, K_c, dK_c, h', h'', iterations, converged (1.0/0.0).
+N_SOLUTION = 9
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _store(sol: np.ndarray, j: int, q: float, delta: float, h: float, k: float, dk: float,
+           h1: float, h2: float, it: int, conv: bool) -> None:
+    """Row ``j`` of a solution table (``N_SOLUTION`` entries)."""
+    sol[j, 0] = q
+    sol[j, 1] = delta
+    sol[j, 2] = h
+    sol[j, 3] = k
+    sol[j, 4] = dk
+    sol[j, 5] = h1
+    sol[j, 6] = h2
+    sol[j, 7] = it
+    sol[j, 8] = 1.0 if conv else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def film_load_solutions(s: np.ndarray, ctx, p: np.ndarray, crown: np.ndarray,
+                        sol: np.ndarray) -> None:
+    """Film-load solutions of the rollers at the dry approaches ``s`` (m; one per roller)
+    into ``sol`` (len(s) x ``N_SOLUTION``: Q N, delta m, h m, K_c N/m, dK_c N/m^2,
+    h' m/N, h'' m/N^2, iterations, converged 1.0/0.0; :func:`solve_film_load`'s returns).
+
+    One loop per case, chosen once per call: dry (A = 0: Q = F(s)), the power law
+    (:func:`_isothermal_film_load`, inlined: the preset's hot path) and the corrected
+    law (:func:`corrected_film_load`, called per roller). Each case is compiled once,
+    here, for every kernel (docs/design/compilation.md); the rollers are independent,
+    so in a loop of their own the processor overlaps consecutive rollers' iterations.
+    """
+    n = s.shape[0]
+    if ctx[0] <= 0.0:
+        profile, law, coef, pi_e, la, ln2l, lnfit = _law_constants(p)
+        for j in range(n):
+            q, k, dk = roller_load(s[j], 0.0, crown, profile, law, coef, pi_e, la, ln2l,
+                                   lnfit)
+            _store(sol, j, q, s[j], 0.0, k, dk, 0.0, 0.0, 0, True)
+    elif ctx[5] != 0.0:
+        for j in range(n):
+            q, delta, h, k, dk, h1, h2, it, conv = corrected_film_load(s[j], ctx, p, crown)
+            _store(sol, j, q, delta, h, k, dk, h1, h2, it, conv)
+    else:
+        for j in range(n):
+            q, delta, h, k, dk, h1, h2, it, conv = _isothermal_film_load(s[j], ctx, p, crown)
+            _store(sol, j, q, delta, h, k, dk, h1, h2, it, conv)
+
+
+@njit(cache=True, error_model="numpy")
 def solve_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
     """Solve the film-load coupling of one roller (see module docstring).
+
+    The scalar form of :func:`film_load_solutions` (one roller), for Python and for
+    reference kernels; the bearing kernels solve all rollers of a bearing in one call.
 
     Parameters
     ----------
@@ -837,140 +1096,10 @@ def solve_film_load(s: float, ctx, p: np.ndarray, crown: np.ndarray):
         Newton (Halley) steps taken.
     converged : bool
     """
-    (film_coef, ln_a, ln_scale, inv_scale, h_max, corrected, cg, ln_h_oil, gamma, k_oil,
-     z_scale) = ctx
-    law_corrected = corrected != 0.0
-    profile = int(p[P_PROFILE])
-    law = int(p[P_LAW])
-    coef = p[P_PF_COEF]
-    pi_e = p[P_PI_E]
-    la = p[P_ACTIVE_LENGTH]
-    ln2l = p[P_LN_2L]
-    lnfit = p[P_LN_FIT_L]
-    c_min = p[P_CROWN_MIN]
-    if film_coef <= 0.0:
-        q, k, dk = roller_load(s, 0.0, crown, profile, law, coef, pi_e, la, ln2l, lnfit)
-        return q, s, 0.0, k, dk, 0.0, 0.0, 0, True
-
-    v_lo = -math.inf
-    v_hi = math.inf
-    b = max(s, c_min)
-    if p[P_RULE] == RULE_SEPARATE:
-        d1 = s + h_max
-        if d1 <= c_min:
-            return 0.0, d1, h_max, 0.0, 0.0, 0.0, 0.0, 0, True
-        q1, k1, dk1 = roller_load(s, h_max, crown, profile, law, coef, pi_e, la, ln2l, lnfit)
-        if q1 <= p[P_CUTOFF_LOAD]:
-            return q1, d1, h_max, k1, dk1, 0.0, 0.0, 0, True
-        # the fixed point has Q > Q_cut, so h < h_max: delta < d1
-        v_hi = math.log(d1 - b)
-    if gamma > 0.0:
-        # starved: h < h_oil at every load, so no contact once s + h_oil <= c_min
-        # (the film cannot bridge a gap wider than the supplied layer)
-        h_oil = p[P_OIL_LAYER]
-        d1 = s + h_oil
-        if d1 <= c_min:
-            return 0.0, d1, h_oil, 0.0, 0.0, 0.0, 0.0, 0, True
-        # in the load zone (b = s) the bound delta - b < h_oil is v < ln h_oil: no log
-        v_hi = min(v_hi, ln_h_oil if b == s else math.log(d1 - b))
-
-    # start: the universal flat power-fit solution, crown by its mean drop
-    c_mean = p[P_CROWN_MEAN]
-    lx = universal_log_x((s - c_mean) * inv_scale)
-    tol = p[P_TOL]
-    max_iter = int(p[P_MAX_ITER])
-    fast = profile == PROFILE_UNIFORM and law == POWER_FIT
-    if (law_corrected and fast and s >= c_min and max_iter > 0
-            and (gamma == 2.0 or gamma == 0.0)):
-        # the rational law in z = Q^0.1, Householder steps in ln z (module doc)
-        return _solve_rational_law(s, s - crown[0], lx, ln_scale, z_scale, film_coef, cg,
-                                   k_oil, tol, max_iter)
-    if s >= c_min:
-        v = ln_scale - GUESS_M * lx          # ln h = ln(delta0 x^-m), no cancellation
-    else:
-        ln_gap = ln_scale + lx
-        if ln_gap < -575.0 and gamma == 0.0:
-            # underflow guard (maintain_contact only): the load would be < ~1e-250 N
-            return 0.0, c_min, c_min - s, 0.0, 0.0, 0.0, 0.0, 0, True
-        if c_mean > c_min:
-            v = math.log(c_mean - c_min + math.exp(ln_gap))
-        else:
-            v = ln_gap
-    it0 = 0
-    if law_corrected and fast and max_iter > 0 and v < v_hi:
-        # the first step from the flooded start needs no contact evaluation (a start
-        # beyond v_hi, a flooded film thicker than the oil layer, is held below v_hi
-        # instead: a starved film is close to the layer)
-        v = _flooded_start_step(v, lx, (s - c_mean) * inv_scale, s >= c_min, ln_scale,
-                                p[P_LN_KFLAT], z_scale, ln_a, cg, ln_h_oil, gamma, k_oil)
-        it0 = 1
-    if v >= v_hi:
-        v = v_hi - 1.0e-3
-    c0 = crown[0]
-    ln_kflat = p[P_LN_KFLAT]
-    if law_corrected:
-        e, g, d, lnq, q, k, dk, n, dn, it, conv = _solve_corrected(
-            v, v_lo, v_hi, b, s, fast, c0, ln_kflat, crown, profile, law, coef, pi_e, la,
-            ln2l, lnfit, ln_a, cg, ln_h_oil, gamma, k_oil, tol, max_iter - it0)
-        it += it0
-        delta = b + e
-        if fast:
-            q = math.exp(lnq)
-            inv_d = 1.0 / d
-            k = PF_EXPONENT * q * inv_d
-            dk = (PF_EXPONENT - 1.0) * k * inv_d
-        if q < TINY_LOAD:
-            return 0.0, delta, g, 0.0, 0.0, 0.0, 0.0, it, conv
-        h_q = g / q
-        # h' = n h/Q, h'' = (dn/d ln Q + n^2 - n) h/Q^2 of the corrected law
-        return q, delta, g, k, dk, n * h_q, (dn + n * n - n) * h_q / q, it, conv
-
-    it = 0
-    conv = False
-    r, dr, d2r, e, d, lnq, q, k, dk, g = _eval(v, b, s, fast, c0, ln_kflat, crown,
-                                               profile, law, coef, pi_e, la, ln2l,
-                                               lnfit, ln_a)
-    while it < max_iter:
-        if r < 0.0:
-            v_lo = max(v_lo, v)
-        elif r > 0.0:
-            v_hi = min(v_hi, v)
-        else:
-            conv = True
-            break
-        # Halley's correction where it is safe (cubic convergence; Newton otherwise)
-        step = _halley_step(r, dr, d2r)
-        v_new = v + step
-        if v_new == v:
-            # the step is below the round-off of v: nothing left to improve
-            conv = True
-            break
-        # r < 0 gives v_lo = v < v_new, r > 0 gives v_new < v = v_hi, so when the
-        # step leaves the bracket both ends are finite and bisection is defined
-        if (v_new <= v_lo or v_new >= v_hi) and v_lo > -math.inf and v_hi < math.inf:
-            v_new = 0.5 * (v_lo + v_hi)
-        step = v_new - v
-        v = v_new
-        it += 1
-        r, dr, d2r, e, d, lnq, q, k, dk, g = _eval(v, b, s, fast, c0, ln_kflat, crown,
-                                                   profile, law, coef, pi_e, la, ln2l,
-                                                   lnfit, ln_a)
-        if abs(step) <= tol or abs(step) <= 4.0e-16 * abs(v):
-            conv = True
-            break
-    delta = b + e
-    if fast:
-        q = math.exp(lnq)
-        inv_d = 1.0 / d
-        k = PF_EXPONENT * q * inv_d
-        dk = (PF_EXPONENT - 1.0) * k * inv_d
-    if q < TINY_LOAD:
-        return 0.0, delta, g, 0.0, 0.0, 0.0, 0.0, it, conv
-    h = g
-    h_q = h / q
-    h1 = DT_EXP_W * h_q
-    h2 = DT_EXP_W * (DT_EXP_W - 1.0) * h_q / q
-    return q, delta, h, k, dk, h1, h2, it, conv
+    sol = np.empty((1, N_SOLUTION))
+    film_load_solutions(np.full(1, s), ctx, p, crown, sol)
+    return (sol[0, 0], sol[0, 1], sol[0, 2], sol[0, 3], sol[0, 4], sol[0, 5], sol[0, 6],
+            int(sol[0, 7]), sol[0, 8] == 1.0)
 
 
 # ---------------------------------------------------------------- Python level
@@ -1015,7 +1144,7 @@ def solve_roller(kernel_params: np.ndarray, kernel_crown: np.ndarray, approach: 
     (``BearingModel.kernel_params``, ``kernel_crown``)."""
     ctx = film_context(kernel_params, float(speed))
     s = 0.5 * approach - kernel_params[P_CLEARANCE]
-    q, d, h, k, dk, h1, h2, it, conv = _solve_py(float(s), ctx, kernel_params, kernel_crown)
+    q, d, h, k, dk, h1, h2, it, conv = solve_film_load(float(s), ctx, kernel_params, kernel_crown)
     k_ehl = _film_stiffness_py(float(q), float(h), ctx)
     ka = 0.5 * k / (1.0 - k * h1)
     return RollerSolution(float(q), float(d), float(h), float(k), float(k_ehl),
@@ -1038,12 +1167,6 @@ def film_stiffness(q: float, h: float, ctx) -> float:
                                             ctx[9])
         return -q / (n * h)
     return -q / (DT_EXP_W * film_coef * math.pow(q, DT_EXP_W))
-
-
-@njit(cache=True, error_model="numpy")
-def _solve_py(s, ctx, p, crown):
-    """Python entry to the inlined :func:`solve_film_load`."""
-    return solve_film_load(s, ctx, p, crown)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1113,5 +1236,6 @@ def film_breakdown(kernel_params: np.ndarray, speed: float, loads) -> FilmBreakd
 # rebuild it when any physics source of the package changes (tribo_common.numba_cache,
 # rule 2) -- else a cached kernel silently runs the old callees
 _SOURCES = sorted(Path(__file__).parent.glob("*.py"))
-for _kernel in (universal_log_x, film_coefficient_at, film_context, _solve_py, _film_stiffness_py):
+for _kernel in (universal_log_x, film_coefficient_at, film_context, film_load_solutions,
+                solve_film_load, _film_stiffness_py):
     invalidate_if_changed(_kernel, _SOURCES)

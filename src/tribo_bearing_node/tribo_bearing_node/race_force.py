@@ -54,23 +54,21 @@ the tests (kinks only where a slice or roller separates, where the film law is
 capped by the ``separate`` rule, or where P is clipped).
 
 Two passes (``evaluate_bearing``): first the film-load solution of every roller
-(``solve_film_load``, into a (Z, N_SOLUTION) scratch table), then the roller forces,
-their derivatives and the sums (``roller_force``), in roller order. The arithmetic of
-every roller is that of :func:`roller_state`, so the results are bit for bit those of
-one pass; but the solves, independent of each other and no longer interleaved with
-the accumulation, overlap in the processor from one roller to the next: measured in
-one process against the one-pass kernel, interleaved, best of 7 over the benchmark's
-40,000 states (benchmarks/bench_bearing.py trajectory), 2.78 -> 2.51 us per bearing
-for the preset, 4.49 -> 4.30 us with Gupta + Chevalier, crowned and exact-Lundberg
-variants within 1 % (docs/design/film_corrections.md 18.5).
+(:func:`.film_load.film_load_solutions`, one call per bearing into a (Z, N_SOLUTION)
+scratch table), then the roller forces, their derivatives and the sums
+(``roller_force``), in roller order. The arithmetic of every roller is that of
+:func:`roller_state`, so the results are bit for bit those of one pass; the solves,
+independent of each other and not interleaved with the accumulation, overlap in the
+processor from one roller to the next (docs/design/film_corrections.md 18.5).
 
 Compilation: ``njit(cache=True, error_model="numpy")`` throughout (no Python
 exception checks on divisions; the denominators are nonzero on every path, and
 the property tests check that every output is finite), no ``fastmath`` (it
 would let LLVM reassociate and drop the NaN/inf semantics for a few percent:
-the time is in exp/log and divisions), the per-roller functions inlined at
-numba-IR level (``inline="always"``) so that array arguments cost no reference
-counting.
+the time is in exp/log and divisions). The per-bearing passes and the per-roller
+arithmetic are inlined at numba-IR level (``inline="always"``) into the four entry
+kernels, which pass arrays to nothing per roller; the film-load solver is compiled once
+and called once per bearing (docs/design/compilation.md 19.1).
 
 numba cache: the policy of every kernel is in :mod:`tribo_common.numba_cache`
 (``cache=True`` keys on this file only; after editing a callee in another module,
@@ -88,7 +86,8 @@ from numba import njit
 from tribo_common.numba_cache import invalidate_if_changed
 
 from .damping import roller_damping
-from .film_load import film_context, film_stiffness, solve_film_load
+from .film_load import (N_SOLUTION, film_context, film_load_solutions, film_stiffness,
+                        solve_film_load)
 from .kernel_layout import (P_CAGE_RATIO, P_CLEARANCE, P_DAMPING, P_ROUGHNESS, P_THETA0,
                             P_TRIG, P_Z)
 
@@ -156,11 +155,6 @@ def roller_force(q: float, delta: float, h: float, k: float, dk: float, h1: floa
     return 0.0, 0.0, 0.0, q, delta, h, k, ka, it, conv
 
 
-#: Entries of one roller's film-load solution kept between the passes of
-#: :func:`evaluate_bearing`: Q, delta, h, K_c, dK_c, h', h'', iterations, converged.
-N_SOLUTION = 9
-
-
 @njit(cache=True, error_model="numpy", inline="always")
 def _roller_trig(j: int, cph: float, sph: float, p: np.ndarray) -> tuple[float, float]:
     """cos and sin of theta_j from those of the cage term phi and the roller's fixed
@@ -173,26 +167,16 @@ def _roller_trig(j: int, cph: float, sph: float, p: np.ndarray) -> tuple[float, 
 @njit(cache=True, error_model="numpy", inline="always")
 def _film_solutions(y: float, z: float, cph: float, sph: float, ctx, p: np.ndarray,
                     crown: np.ndarray) -> np.ndarray:
-    """Pass 1: the film-load solution of every roller (``solve_film_load`` at
-    s_j = a_j/2 - C), a (Z, N_SOLUTION) table: Q, delta, h, K_c, dK_c, h', h'',
-    iterations, converged (1.0/0.0). The rollers are independent of each other; in a
-    loop of their own the processor overlaps consecutive rollers' iterations (module
-    notes)."""
+    """Pass 1: the film-load solution of every roller at s_j = a_j/2 - C, a
+    (Z, N_SOLUTION) table (:func:`.film_load.film_load_solutions`: Q, delta, h, K_c,
+    dK_c, h', h'', iterations, converged 1.0/0.0)."""
     nz = int(p[P_Z])
-    sol = np.empty((nz, N_SOLUTION))
+    s = np.empty(nz)
     for j in range(nz):
         ct, st = _roller_trig(j, cph, sph, p)
-        q, delta, h, k, dk, h1, h2, it, conv = solve_film_load(
-            0.5 * (z * ct + y * st) - p[P_CLEARANCE], ctx, p, crown)
-        sol[j, 0] = q
-        sol[j, 1] = delta
-        sol[j, 2] = h
-        sol[j, 3] = k
-        sol[j, 4] = dk
-        sol[j, 5] = h1
-        sol[j, 6] = h2
-        sol[j, 7] = it
-        sol[j, 8] = 1.0 if conv else 0.0
+        s[j] = 0.5 * (z * ct + y * st) - p[P_CLEARANCE]
+    sol = np.empty((nz, N_SOLUTION))
+    film_load_solutions(s, ctx, p, crown, sol)
     return sol
 
 

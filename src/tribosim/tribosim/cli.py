@@ -9,6 +9,8 @@ import argparse
 import importlib
 import sys
 
+from tribo_common.kernel_start import KernelCompileError
+
 #: (name, module, one-line help) of every subcommand, in --help order.
 SUBCOMMANDS = [
     ("bearing", "tribosim.commands.bearing", "quasi-static bearing analysis at one load and speed"),
@@ -18,6 +20,7 @@ SUBCOMMANDS = [
     ("calibrate", "tribosim.commands.calibrate", "fit configuration fields to target headline figures"),
     ("bag", "tribosim.commands.bag", "inspect, export, plot, replay and verify MCAP recordings"),
     ("params", "tribosim.commands.params", "write the ros__parameters file for running the nodes by hand"),
+    ("compile", "tribosim.commands.compile", "compile every numba kernel once on this machine"),
 ]
 
 
@@ -55,6 +58,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, FileNotFoundError) as exc:
         print(f"tribosim {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except KernelCompileError as exc:
+        print(f"tribosim {args.command}: error: {exc}", file=sys.stderr)
+        return 1
     except OSError as exc:
         print(f"tribosim {args.command}: error: {os_error_text(exc)}", file=sys.stderr)
         return 2

@@ -34,9 +34,11 @@ from pathlib import Path
 from typing import Any, Callable, Optional, Sequence
 
 import yaml
-from tribo_common.ros import RESULTS_LINE, STEP0_LINE
+from tribo_common.kernel_start import STATE_PREFIX
+from tribo_common.ros import READY_LINE, RESULTS_LINE, STEP0_LINE
 
 from .config import RPM, Config
+from .kernels import ensure_kernels
 from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
                     parameter_args, parse_nodes, run_roles)
 from .processes import NodeProcess, executable
@@ -211,6 +213,11 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     check_output_dirs(run_dir, bag_dir)
     namespace = namespace or new_run_namespace()
     config_file, params_file = write_run_files(config, run_dir)
+    t0 = time.monotonic()
+    if {"bearing", "master"} & set(local):
+        # every kernel of the run's nodes compiled here, once, before they start (they
+        # then load them: no two processes compile the same kernel at once)
+        ensure_kernels(config, ("run",), quiet=quiet)
     result_file = run_dir / "result.npz"
     settings = RunSettings(model=config.simulation.model, record=record, timeout=timeout,
                            startup_timeout=startup_timeout, result_file=str(result_file),
@@ -219,7 +226,6 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
                            roller_topic=roller_topic)
     ros_args = ["--ros-args", "--params-file", str(params_file), "-p", "use_sim_time:=true",
                 *namespace_args(namespace)]
-    t0 = time.monotonic()
     first_step = [None]
     procs: list[NodeProcess] = []
 
@@ -237,7 +243,11 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
             results_ready[0] = True
         if quiet:
             return
-        if is_master and line not in (STEP0_LINE, RESULTS_LINE):
+        if line.startswith(STATE_PREFIX):         # the node's start-up progress
+            print(f"[{node}] {line[len(STATE_PREFIX):]}", flush=True)
+        elif line == READY_LINE:
+            print(f"[{node}] ready", flush=True)
+        elif is_master and line not in (STEP0_LINE, RESULTS_LINE):
             print(f"[{node}] {line}", flush=True)
         elif any(k in line for k in _FORWARD):
             print(f"[{node}] {line}", file=sys.stderr, flush=True)

@@ -54,6 +54,7 @@ from tribo_common.ros.status import READY, RUNNING, StatusPublisher
 
 from tribo_common.fast_exit import console_entry
 from tribo_common.ros import RESULTS_LINE, STEP0_LINE
+from tribo_common.kernel_start import say, start_kernels
 
 from .providers import PeerError, PeerTimeout, RosBearingProvider, RosExcitationProvider, spin_until
 
@@ -299,6 +300,8 @@ class ShaftDynamicsMaster(Node):
             conditions.append((RECORDER_WAIT, lambda: self.peers_ready[RECORDER_NODE]))
         deadline = time.monotonic() + self.startup_timeout
         for what, cond in conditions:
+            if not (cond() or self.peer_failure):
+                say("waiting", f"for {what}")    # the launcher shows the master's progress
             ok = spin_until(executor, lambda c=cond: c() or self.peer_failure,
                             max(0.0, deadline - time.monotonic()))
             if self.peer_failure:
@@ -421,9 +424,15 @@ class ShaftDynamicsMaster(Node):
                        reliability=ReliabilityPolicy.RELIABLE), self.timeout, self.failure)
         bearings = RosBearingProvider(self, executor, self.client, self.kin_pub, self.timeout,
                                       self.failure)
-        driver = build_driver(self.raw, self.model)
+        made = {}
+
+        def build_and_warm() -> None:
+            made["driver"] = build_driver(self.raw, self.model)
+            made["driver"].warm_up_exchange()
+
+        start_kernels(self.get_name(), build_and_warm)
+        driver = made["driver"]
         step_excitation = self.communication_step_excitation(driver, excitation)
-        driver.warm_up_exchange()
         self.n_steps = driver.n_steps
         self.wait_for_peers(executor, excitation)
         log = self.get_logger()

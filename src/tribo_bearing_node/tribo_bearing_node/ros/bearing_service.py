@@ -157,21 +157,14 @@ class BearingService(Node):
             print(f"rig timing: {self.rig.report().summary_line()}", flush=True)
 
     def _warm_up(self, params) -> None:
-        """Compile (or load from cache) every kernel a request can reach, before READY.
+        """Compile (or load from cache) every kernel a request can reach, before READY
+        (both models, with and without roller states), under the machine's compile lock
+        (:func:`tribo_common.numba_cache.compile_lock`), saying which it does."""
+        from tribo_common.kernel_start import start_kernels
 
-        Both models, with and without roller states: compiling ``evaluate_rollers``
-        on a cold numba cache takes about 4-5 s here, and it used to happen inside the
-        first request that asked for roller states (step 10), past the master's 2 s
-        timeout.
-        """
-        from ..bearing import BearingModel
+        from ..bearing import compile_kernels
 
-        z = np.zeros(2)
-        kin = BearingKinematicsSample(0, 0.0, z, z, z, z, np.full(2, 100.0), z)
-        for name in ("dry", "lubricated"):
-            model = self.model if name == self.model_name else BearingModel(params, model=name)
-            for want_rollers in (False, True):
-                model.compute(kin, want_rollers=want_rollers)
+        start_kernels("bearing_service", lambda: compile_kernels(params))
 
     def on_request(self, request, response):
         """Evaluate the model; answer every failure with an error status, never raise.

@@ -9,4 +9,5 @@ Everything under a ``ros/`` subpackage may import ROS; nothing outside may
 #: result file complete (the launcher writes the result files from it while the master
 #: shuts down). Plain strings: importing them imports no ROS.
 STEP0_LINE = "STEP0"
+READY_LINE = "READY"
 RESULTS_LINE = "RESULTS"

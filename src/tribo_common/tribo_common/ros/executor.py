@@ -21,6 +21,8 @@ import sys
 
 import rclpy
 
+from . import READY_LINE
+
 #: Relative topic name (inside the run's namespace) of the nodes' failure reports.
 NODE_ERRORS_TOPIC = "node_errors"
 
@@ -144,7 +146,7 @@ def run_node(factory, name: str, args=None, usage: str | None = None) -> int:
 
     node.node_status = StatusPublisher(node)     # latched ~/status: what peers wait on
     node.node_status.publish(READY)
-    print("READY", flush=True)               # for people reading the log only
+    print(READY_LINE, flush=True)            # for people reading the log (the launcher shows it)
     try:
         spin_node(node)
     except (KeyboardInterrupt, ExternalShutdownException):

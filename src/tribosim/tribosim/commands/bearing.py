@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -44,6 +45,9 @@ def run(args: argparse.Namespace) -> int:
     from tribo_bearing_node.bearing import BearingModel
     from tribo_bearing_node.quasi_static import solve_quasi_static
 
+    from tribo_common.kernel_start import run_fingerprint
+    from tribo_common.numba_cache import is_compiled, mark_compiled
+
     from tribosim.config import RPM, load_config
 
     from tribo_bearing_node.validity import bounds_of, check_load, check_speed
@@ -65,8 +69,15 @@ def run(args: argparse.Namespace) -> int:
         params = params.replace("lubricant", **lub)
     model_name = args.model or cfg.simulation.model
     model = BearingModel(params, model_name)
+    fp = run_fingerprint()
+    compiled = is_compiled("run", fp) or is_compiled("bearing", fp)
+    if not compiled:
+        print("tribosim bearing: loading the bearing kernels, or compiling them if this is a "
+              "new machine or a source changed (about 15 s, once)", file=sys.stderr, flush=True)
     result = solve_quasi_static(model, args.load[0], args.load[1], args.speed * RPM,
                                 shaft_angle=math.radians(args.shaft_angle))
+    if not compiled:
+        mark_compiled("bearing", fp)
     print(result)
     _print_film_corrections(model, result, args.speed * RPM)
     if args.csv:

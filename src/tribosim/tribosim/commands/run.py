@@ -120,12 +120,15 @@ def run(args: argparse.Namespace) -> int:
         return _run_ros(cfg, args)
     from tribosim.config import RPM
     from tribosim.cosim import CoSimulation
+    from tribosim.kernels import ensure_kernels
 
     sim = cfg.simulation
     name = args.name or (f"{_dt.datetime.now().strftime('%Y%m%d_%H%M%S')}_{sim.model}_"
                          f"{sim.speed / RPM:.0f}rpm")
     run_dir = Path(args.out) / name
     _check_out_dir(run_dir)
+    # on a new machine: compile the run's kernels first, saying so (tribosim.kernels)
+    ensure_kernels(cfg, ("run",) if args.path == "provider" else ("embedded",))
     cs = CoSimulation(cfg)
     print(f"embedded co-simulation: {sim.model} model, {sim.speed / RPM:.0f} rpm, "
           f"{sim.duration} s in steps of {sim.time_step} s, {cs.driver.system.n_dof} shaft DOFs, "

@@ -68,6 +68,8 @@ from pathlib import Path
 from typing import Sequence
 
 from tribo_common.fast_exit import console_entry
+from tribo_common.kernel_start import STATE_PREFIX
+from tribo_common.ros import READY_LINE
 
 #: (topic, type) recorded by default, and waited for: every topic of a ROS run.
 DEFAULT_TOPICS: list[tuple[str, str]] = [
@@ -188,8 +190,8 @@ class Recorder:
 
     DRAIN_MAX = 5.0   # s, longest drain after a stop request
     POLL_PERIOD = 0.1  # s, graph polling (publishers, QoS, readiness)
-    WAIT_LOG_FIRST = 10.0    # s of waiting before the log names the topics without publisher
-    WAIT_LOG_PERIOD = 30.0   # s between such lines
+    WAIT_LOG_FIRST = 10.0    # s of waiting after which the waiting line gives the time
+    WAIT_LOG_PERIOD = 30.0   # s between repeated waiting lines for the same topics
 
     def __init__(self, bag_dir, topics: list[TopicSpec], config_path=None, meta=None, *,
                  depth: int = 1000, chunk_size: int = 128 * 1024, compression: str = "zstd",
@@ -241,7 +243,8 @@ class Recorder:
             self._subscribe(t.name, None)
         self.ready = False
         self.t_start = time.monotonic()
-        self._next_wait_log = self.t_start + self.WAIT_LOG_FIRST
+        self._next_wait_log = self.t_start
+        self._waiting_for: tuple[str, ...] = ()
         self.stop_reason: str | None = None
         self.stop_cause: str | None = None    # sent with a stop message, for the outcome
         self.last_message = time.monotonic()
@@ -340,19 +343,26 @@ class Recorder:
                     self._register(topic)
             from tribo_common.ros.status import READY
             self._publish_status(READY)
-            print("READY", file=self.out, flush=True)   # for people reading the log only
+            print(READY_LINE, file=self.out, flush=True)   # for people reading the log
 
     def _log_waiting(self, missing: list[str]) -> None:
-        """Say in the log which required topics still have no publisher: after
-        WAIT_LOG_FIRST s of waiting, then every WAIT_LOG_PERIOD s (a peer that never
-        offers one, e.g. a bearing service with its introspection off, is named)."""
+        """Say which required topics still have no publisher: a ``STATE waiting`` line
+        (the launcher shows it as this node's progress) and an INFO log line when the
+        set changes, and again every WAIT_LOG_PERIOD s with the time waited (a peer
+        that never offers one, e.g. a bearing service with its introspection off, is
+        named). Waiting is normal while the peers start, so it is no warning: the
+        master's start-up time-out is what ends a wait that lasts too long."""
         now = time.monotonic()
-        if now < self._next_wait_log:
+        names = tuple(missing)
+        if names == self._waiting_for and now < self._next_wait_log:
             return
+        self._waiting_for = names
         self._next_wait_log = now + self.WAIT_LOG_PERIOD
-        self.node.get_logger().warning(
-            f"not ready after {now - self.t_start:.0f} s: no publisher yet on "
-            f"{', '.join(missing)}")
+        waited = now - self.t_start
+        text = (f"for a publisher on {', '.join(missing)}"
+                + (f" ({waited:.0f} s so far)" if waited >= self.WAIT_LOG_FIRST else ""))
+        print(f"{STATE_PREFIX}waiting: {text}", file=self.out, flush=True)
+        self.node.get_logger().info(f"waiting {text}")
 
     # -- the loop --------------------------------------------------------------------------
     def spin(self) -> None:

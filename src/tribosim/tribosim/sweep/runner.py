@@ -43,6 +43,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from ..config import RPM, as_config
+from ..kernels import ensure_kernels
 from .backends import check_scheduler, open_backend
 from .point import (MODELS, PointResult, PointSettings, SweepPoint, point_config,
                     run_point_embedded, run_point_ros)
@@ -195,6 +196,11 @@ def run_sweep(raw: dict[str, Any], points: Sequence[SweepPoint],
                 bar.done(results[i])
             job_results = {name: fn(*args) for name, (fn, args) in jobs.items()}
         else:
+            if scheduler in ("process", "local"):
+                # on this machine: compile once here, before the workers start, so that
+                # they load the kernels instead of each compiling the same ones at once
+                ensure_kernels(config, ("embedded",) if transport == "embedded" else ("run",),
+                               quiet=not progress)
             with PointPool(workers, transport, raw, scheduler=scheduler) as pool:
                 stats["workers"] = pool.workers
                 pool.run_tasks(tasks, order, results, jobs, job_results, bar)
