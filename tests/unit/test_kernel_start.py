@@ -100,7 +100,8 @@ def test_the_fingerprint_changes_with_a_source(tmp_path):
     assert numba_cache.kernel_fingerprint([pkg]) != first
 
 
-def test_the_compile_lock_makes_a_second_process_wait(cache_dir):
+def _hold_the_lock():
+    """A thread holding the compile lock until the returned event is set."""
     held = threading.Event()
     release = threading.Event()
 
@@ -112,6 +113,11 @@ def test_the_compile_lock_makes_a_second_process_wait(cache_dir):
     t = threading.Thread(target=holder)
     t.start()
     assert held.wait(10)
+    return t, release
+
+
+def test_the_compile_lock_makes_a_second_process_wait(cache_dir):
+    t, release = _hold_the_lock()
     waited = []
     threading.Timer(0.3, release.set).start()
     t0 = time.monotonic()
@@ -123,17 +129,7 @@ def test_the_compile_lock_makes_a_second_process_wait(cache_dir):
 
 
 def test_the_compile_lock_times_out_naming_the_file(cache_dir):
-    release = threading.Event()
-    held = threading.Event()
-
-    def holder():
-        with numba_cache.compile_lock():
-            held.set()
-            release.wait(10)
-
-    t = threading.Thread(target=holder)
-    t.start()
-    assert held.wait(10)
+    t, release = _hold_the_lock()
     try:
         with pytest.raises(TimeoutError, match="tribosim-compile.lock"):
             with numba_cache.compile_lock(timeout=0.2):

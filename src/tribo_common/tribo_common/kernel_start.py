@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Callable, TextIO
 
 from .numba_cache import (compile_error_text, compile_lock, ensure_writable_cache,
-                          is_compiled, kernel_fingerprint, mark_compiled)
+                          is_compiled, kernel_fingerprint)
 
 #: Packages whose sources the compiled kernels depend on (the kernels' own packages and
 #: what they import); found without importing them.

@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
@@ -44,7 +43,7 @@ from tribo_interfaces.msg import BearingForces
 from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.ros.conversions import forces_to_msg, kinematics_from_msg
-from tribo_common.bearing_exchange import STATUS_BAD_INPUT, STATUS_ERROR, BearingKinematicsSample
+from tribo_common.bearing_exchange import STATUS_BAD_INPUT, STATUS_ERROR
 from tribo_common.fast_exit import console_entry
 from tribo_common.ros.executor import FailureReporter, describe_exception, run_node
 from tribo_common.ros.params import sections_from_node, sections_or_preset
