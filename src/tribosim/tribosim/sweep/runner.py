@@ -63,13 +63,18 @@ def _init_worker(domains, warm_raw: dict[str, Any] | None) -> None:
 
 
 def warm_up(raw: dict[str, Any]) -> None:
-    """Load the fused loop and the bearing kernels (both models) from the numba cache."""
+    """Load the fused loop and the bearing kernels (both models) from the numba cache,
+    under the host's compile lock: on a host whose cache is cold, the workers compile one
+    after the other, the later ones loading what the first wrote."""
+    from tribo_common.numba_cache import compile_lock
+
     from .steady_state import SteadyStateCriterion
 
     tiny = PointSettings(criterion=SteadyStateCriterion(min_window=1e-4, max_time=1e-4,
                                                         consecutive=1))
-    for model in MODELS:
-        run_point_embedded(raw, SweepPoint(model, 21000.0 * RPM), tiny)
+    with compile_lock():
+        for model in MODELS:
+            run_point_embedded(raw, SweepPoint(model, 21000.0 * RPM), tiny)
 
 
 def _run_task(task: tuple) -> PointResult:
