@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from tribo_bearing_node import film_load as _fl
+from tribo_bearing_node import film_iteration as _fl
 
 PF = 1.11
 MW = 0.10
@@ -34,8 +34,8 @@ GM = MW * PF
 
 def universal_log_x(sigma: np.ndarray) -> np.ndarray:
     """ln x of x - x^-m = sigma for an array of sigma: the kernel's start
-    (``film_load.universal_log_x``: its table, quintic Hermite, asymptotic forms)."""
-    tab, lo, hi, hstep = _fl._TABLE, _fl._SIG_LO, _fl._SIG_HI, _fl._SIG_STEP
+    (``film_iteration.universal_log_x``: its table, quintic Hermite, asymptotic forms)."""
+    tab, lo, hi, hstep = _fl.UNIVERSAL_TABLE, _fl.SIG_LO, _fl.SIG_HI, _fl.SIG_STEP
     sig = np.asarray(sigma, dtype=float)
     u = (np.clip(sig, lo, hi) - lo) / hstep
     i = np.minimum(u.astype(int), tab.shape[0] - 2)

@@ -33,7 +33,7 @@ theta_j = theta_0 + angle (1 - D/d_m)/2 + 2 pi j/Z  (from +z towards +y)
 a_j = z cos theta_j + y sin theta_j,  adot_j = zdot cos theta_j + ydot sin theta_j
 s_j = a_j/2 - C,  delta_j = s_j + h_j,  Q_j = F(delta_j),  h_j = A Q_j^-0.1
 (film_load.py; dry model h = 0; with lubricant.thermal / lubricant.starvation
-h_j = phi_T phi_S A Q_j^-0.1, the corrected law of film_load.corrected_film_log,
+h_j = phi_T phi_S A Q_j^-0.1, the corrected law of corrected_film_law.corrected_film_log,
 solved in the same iteration), contact damping F_d,j = f_damp k_a,j adot_j
 (damping.py), roller force P_j = max(Q_j + F_d,j, 0), and the race force on
 the shaft

@@ -1,4 +1,4 @@
-"""The corrected film-load solve (film_load._solve_corrected: Halley steps, the last one
+"""The corrected film-load solve (corrected_film_load._solve_corrected: Halley steps, the last one
 applied to second order without a further evaluation; the kernel's shared-exp law)
 converges to the root of the film-load residual found by brute force (scipy brentq),
 with the published factors evaluated directly (film_breakdown: thermal.gupta_factor,
@@ -13,9 +13,9 @@ import pytest
 from scipy.optimize import brentq
 
 from tribo_bearing_node.contact import roller_contact
-from tribo_bearing_node.film_load import (GUESS_M, _householder_step, film_breakdown,
-                                         film_context, rational_film_law,
-                                         rational_residual, solve_roller)
+from tribo_bearing_node.corrected_film_law import rational_film_law, rational_residual
+from tribo_bearing_node.film_iteration import GUESS_M, householder_step
+from tribo_bearing_node.film_load import film_breakdown, film_context, solve_roller
 from tribo_bearing_node.kernel_layout import (P_ACTIVE_LENGTH, P_CLEARANCE, P_CROWN_MIN,
                                               P_LAW, P_MAX_ITER, P_PI_E, P_TOL)
 
@@ -71,7 +71,7 @@ def test_corrected_solve_equals_brute_force_root(make_model, corr, variant):
             assert sol.load == pytest.approx(q, rel=1e-10), (rpm, s)
 
 
-# ---- the rational law in z = Q^0.1 (film_load._solve_rational_law: uniform-crown
+# ---- the rational law in z = Q^0.1 (film_load.solve_rational_law: uniform-crown
 # power-fit rollers in the load zone, starvation exponent 2 or flooded)
 RATIONAL = {"gupta": dict(thermal="gupta"),
             "chevalier": STARVED,
@@ -181,7 +181,7 @@ def test_householder_step_converges_at_fourth_order():
 
     def error(eps):
         u = root + eps
-        return abs(u + _householder_step(u ** 3 - 2.0, 3.0 * u * u, 6.0 * u, 6.0) - root)
+        return abs(u + householder_step(u ** 3 - 2.0, 3.0 * u * u, 6.0 * u, 6.0) - root)
 
     e1, e2, e3 = error(0.04), error(0.02), error(0.01)
     assert e3 < 1e-8

@@ -82,7 +82,7 @@ def test_film_stiffness_and_approach_stiffness(make_model, corr):
 def test_kernel_law_from_ln_q_equals_the_reference_law(cg, gamma):
     """The kernel's corrected law (from ln Q, fewest exp/log) equals the reference
     corrected_film_log (thermal.py, starvation.py terms) to round-off, incl. the floor."""
-    from tribo_bearing_node.film_load import corrected_film_log, corrected_film_log_lnq
+    from tribo_bearing_node.corrected_film_law import corrected_film_log, corrected_film_log_lnq
     ln_a, ln_h_oil = math.log(2.0e-6), math.log(1.0e-6)
     k_oil = (2.0e-6 / 1.0e-6) ** 2 if gamma == 2.0 else 0.0    # film_context's (A/h_oil)^2
     for lnq in np.linspace(-20.0, 9.0, 59):
