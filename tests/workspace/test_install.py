@@ -16,10 +16,12 @@ PACKAGES = ("tribo_common", "tribo_bearing_node", "excitation_node", "shaft_dyna
 
 
 def test_packaged_preset_is_the_repository_preset():
-    """``tribosim/data/paper.yaml`` (package data) and ``config/paper.yaml`` are one file."""
+    """The preset exists once: ``config/paper.yaml``, the file a user edits, is a link to
+    the package data ``tribosim/data/paper.yaml`` (what an installed tribosim reads)."""
     packaged = ROOT / "src" / "tribosim" / "tribosim" / "data" / "paper.yaml"
-    assert packaged.read_bytes() == (ROOT / "config" / "paper.yaml").read_bytes(), \
-        "config/paper.yaml changed: copy it to src/tribosim/tribosim/data/paper.yaml"
+    link = ROOT / "config" / "paper.yaml"
+    assert link.is_symlink() and not packaged.is_symlink()
+    assert link.resolve() == packaged.resolve()
 
 
 def test_default_config_is_found_through_the_one_lookup():

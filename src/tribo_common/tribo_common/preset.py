@@ -1,7 +1,7 @@
 """Where the study's preset configuration (``paper.yaml``) is found: one function.
 
-The preset ships as package data of ``tribosim`` (``tribosim/data/paper.yaml``, kept
-identical to the repository's ``config/paper.yaml`` by a workspace test), so it is
+The preset ships as package data of ``tribosim`` (``tribosim/data/paper.yaml``; the
+repository's ``config/paper.yaml``, the file a user edits, is a link to it), so it is
 found the same way from a source tree, an editable or wheel install and a colcon
 install. ``tribosim`` (its default ``--config``) and a node started without
 parameters (:func:`tribo_common.ros.params.sections_or_preset`) both ask here. The

@@ -31,8 +31,8 @@ if TYPE_CHECKING:      # imported when a Config is validated (the bearing's pull
     from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
     from tribo_bearing_node.parameters import BearingParameters
 
-#: The preset of the study: package data of tribosim (``tribosim/data/paper.yaml``, identical
-#: to the repository's ``config/paper.yaml``), found by the one lookup of the project.
+#: The preset of the study: package data of tribosim (``tribosim/data/paper.yaml``; the
+#: repository's ``config/paper.yaml`` is a link to it), found by the one lookup of the project.
 DEFAULT_CONFIG = packaged_preset()
 
 #: Sections without which no co-simulation can be built (the others have defaults).
