@@ -12,15 +12,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tribo_common.bearing_exchange import ROLLER_ROWS
+
 # columns of ``seat``: y, z, ydot, zdot, yddot, zddot
 SEAT_COLUMNS = ("y", "z", "ydot", "zdot", "yddot", "zddot")
 # columns of ``film``: film iterations, converged (1/0), min film thickness, max contact force
 FILM_COLUMNS = ("film_iterations", "film_converged", "min_film_thickness", "max_contact_force")
 # columns of ``roller_kin`` per bearing: y, z, ydot, zdot, shaft_angle
 ROLLER_KIN_COLUMNS = ("y", "z", "ydot", "zdot", "shaft_angle")
-# columns of ``roller``: the tracked roller's state (RollerStatesSample fields)
-ROLLER_COLUMNS = ("angle", "contact_force", "film_thickness", "deformation",
-                  "contact_stiffness", "film_stiffness", "lambda_ratio")
+# columns of ``roller``: the tracked roller's state (the RollerStatesSample fields, in the
+# order of the roller table's rows: tribo_common.bearing_exchange.ROLLER_ROWS)
+TRACKED_ROLLER_COLUMNS = ROLLER_ROWS
 
 
 @dataclass
@@ -50,7 +52,7 @@ class HistoryBuffers:
     roller_kin : ndarray (n_r, n_b, 5)
         Kinematics of the last bearing evaluation of the step (ROLLER_KIN_COLUMNS).
     roller : ndarray (n_r, 7)
-        State of the tracked roller at that evaluation (ROLLER_COLUMNS: rad, N, m, m,
+        State of the tracked roller at that evaluation (TRACKED_ROLLER_COLUMNS: rad, N, m, m,
         N/m, N/m, 1).
     n_out, n_roller : int
         Rows filled so far.

@@ -83,6 +83,7 @@ from pathlib import Path
 
 import numpy as np
 from numba import njit
+from tribo_common.bearing_exchange import ROLLER_ROWS
 from tribo_common.numba_cache import invalidate_if_changed
 
 from .damping import roller_damping
@@ -97,10 +98,10 @@ OUT_FIELDS = ("Fy", "Fz", "Kyy", "Kyz", "Kzy", "Kzz", "Cyy", "Cyz", "Czy", "Czz"
               "film_iterations", "converged", "min_film_thickness", "max_contact_force",
               "dQmax_dy", "dQmax_dz", "dQmax_dangle")
 
-#: Columns of the per-roller table filled by :func:`evaluate_rollers`.
-ROLLER_COLUMNS = ("angle", "contact_force", "film_thickness", "deformation",
-                  "contact_stiffness", "film_stiffness", "lambda_ratio",
-                  "roller_force", "approach_stiffness", "iterations", "converged")
+#: Columns of the per-roller table filled by :func:`evaluate_rollers`: the rows of the
+#: messages' roller table (``ROLLER_ROWS``, the one definition), then the kernel's own.
+ROLLER_COLUMNS = ROLLER_ROWS + ("roller_force", "approach_stiffness", "iterations",
+                                "converged")
 R_ANGLE, R_Q, R_H, R_DELTA, R_KC, R_KEHL, R_LAMBDA, R_P, R_KA, R_IT, R_CONV = range(11)
 
 
