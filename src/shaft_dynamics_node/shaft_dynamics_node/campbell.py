@@ -51,6 +51,11 @@ class Crossing:
         Hz.
     kind, whirl : str
         Mode classification at the crossing.
+    model : str
+        Bearing model of the diagram ("dry", "lubricated").
+
+    The one record of a predicted crossing: the Campbell diagram's, the sweep's
+    resonance predictions and their JSON files (:meth:`to_dict`).
     """
 
     order: float
@@ -59,10 +64,17 @@ class Crossing:
     frequency: float
     kind: str
     whirl: str
+    model: str = ""
 
     @property
     def rpm(self) -> float:
         return self.speed / RPM
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields (speed also in rpm, ``speed_rpm``), for JSON."""
+        return {"model": self.model, "order": self.order, "mode": self.mode,
+                "kind": self.kind, "whirl": self.whirl, "speed": self.speed,
+                "frequency": self.frequency, "speed_rpm": self.rpm}
 
 
 @dataclass(frozen=True)
@@ -222,7 +234,7 @@ def campbell_diagram(raw: dict[str, Any], model: str, speeds: Sequence[float],
                     s_c = s_lin
                 r = at(float(s_c))[0]
                 crossings.append(Crossing(float(k), m + 1, float(s_c), float(k * s_c / (2 * math.pi)),
-                                          r.kinds[m], r.whirl[m]))
+                                          r.kinds[m], r.whirl[m], model))
     return CampbellResult(model, speeds, freq, kinds, whirl, kb, loads, tuple(float(o) for o in orders),
                           crossings)
 

@@ -26,6 +26,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from shaft_dynamics_node.campbell import Crossing
+
 from ..config import RPM
 
 
@@ -157,44 +159,9 @@ def detect_resonance(speeds: Sequence[float], values: Sequence[float], teeth: in
                      teeth * speed / (2.0 * math.pi), refined, spacing)
 
 
-@dataclass(frozen=True)
-class CampbellCrossing:
-    """A predicted crossing of the mesh order line with a mode (Campbell).
-
-    Attributes
-    ----------
-    model : str
-    order : float
-    mode : int
-        Rank (1 = lowest).
-    kind, whirl : str
-    speed : float
-        rad/s.
-    frequency : float
-        Hz.
-    """
-
-    model: str
-    order: float
-    mode: int
-    kind: str
-    whirl: str
-    speed: float
-    frequency: float
-
-    @property
-    def rpm(self) -> float:
-        return self.speed / RPM
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["speed_rpm"] = self.rpm
-        return d
-
-
 def campbell_crossings(raw: dict[str, Any], model: str, speed_range: tuple[float, float],
                        orders: Sequence[float], step: float = 250.0 * RPM, n_modes: int = 10
-                       ) -> list[CampbellCrossing]:
+                       ) -> list[Crossing]:
     """Crossings of the ``orders`` lines with the modes over ``speed_range`` (rad/s).
 
     Uses ``shaft_dynamics_node.campbell.campbell_diagram`` on a grid of ``step``
@@ -208,8 +175,7 @@ def campbell_crossings(raw: dict[str, Any], model: str, speed_range: tuple[float
         grid = np.array([lo, max(hi, lo + step)])
     res = campbell_diagram(raw, model, grid, n_modes=n_modes,
                            orders=tuple(float(o) for o in orders))
-    return [CampbellCrossing(model, c.order, c.mode, c.kind, c.whirl, c.speed, c.frequency)
-            for c in sorted(res.crossings, key=lambda c: c.speed)]
+    return sorted(res.crossings, key=lambda c: c.speed)
 
 
 def excitation_orders(raw: dict[str, Any]) -> tuple[float, ...]:
@@ -275,9 +241,9 @@ def refinement_speeds(speeds: Sequence[float], resonance: Resonance,
     return np.array([c for c in cand if np.min(np.abs(w - c)) > 1e-6 * c])
 
 
-def nearest_crossing(crossings: Sequence[CampbellCrossing], speed: float,
+def nearest_crossing(crossings: Sequence[Crossing], speed: float,
                      kind: str = "bending", order: float | None = None
-                     ) -> CampbellCrossing | None:
+                     ) -> Crossing | None:
     """The crossing of a ``kind`` mode (and ``order``, if given) nearest to ``speed``
     (rad/s), or None."""
     cands = [c for c in crossings if c.kind == kind and (order is None or c.order == order)]

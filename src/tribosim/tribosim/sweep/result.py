@@ -25,10 +25,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from shaft_dynamics_node.campbell import Crossing
 
 from ..config import RPM
 from .point import PointResult, PointSettings
-from .resonance import MIN_SPEEDS, CampbellCrossing, Resonance, detect_resonance
+from .resonance import MIN_SPEEDS, Resonance, detect_resonance
 from .signals import ENVELOPE_FIELDS, ENVELOPE_NAMES
 
 #: Leading columns of ``envelopes.csv``.
@@ -64,7 +65,7 @@ class SweepResult:
     metadata : dict
         Run description: configuration file, transport, workers, wall time (s),
         time step (s), bearing clearance (m), roughness (m), unloaded rule, date.
-    campbell : dict of str -> list of CampbellCrossing
+    campbell : dict of str -> list of Crossing
         Predicted mesh-order crossings per model (may be empty).
     """
 
@@ -72,7 +73,7 @@ class SweepResult:
     settings: PointSettings
     teeth: int = 17
     metadata: dict[str, Any] = field(default_factory=dict)
-    campbell: dict[str, list[CampbellCrossing]] = field(default_factory=dict)
+    campbell: dict[str, list[Crossing]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         order = {"dry": 0, "lubricated": 1}
@@ -238,7 +239,7 @@ class SweepResult:
                 changes=[math.nan if c is None else float(c) for c in d.get("changes", [])],
                 **{k: (math.nan if rec[k] is None else rec[k]) for k, _ in
                    PointResult.RECORD_FIELDS}))
-        camp = {m: [CampbellCrossing(**{k: v for k, v in c.items() if k != "speed_rpm"})
+        camp = {m: [Crossing(**{k: v for k, v in c.items() if k != "speed_rpm"})
                     for c in cs] for m, cs in data.get("campbell", {}).items()}
         return cls(pts, PointSettings.model_validate(data["settings"]), int(data["teeth"]),
                    data.get("metadata", {}), camp)
