@@ -93,14 +93,14 @@ def test_overrides_revalidate_and_name_the_section_field(preset):
 
 
 def test_the_cli_overrides_go_through_the_config(preset):
-    from tribosim.commands.run import _config_with_overrides
+    from tribosim.commands.options import config_with_overrides
 
     args = argparse.Namespace(config=None, speed=30000.0, model=None, duration=None,
                               time_step=None, exchange_every=None)
-    msg = _error(_config_with_overrides, args)
+    msg = _error(config_with_overrides, args)
     assert msg.startswith("simulation.speed = "), msg
     args.speed, args.exchange_every = 10000.0, 2
-    cfg = _config_with_overrides(args)
+    cfg = config_with_overrides(args)
     assert cfg.simulation.speed == 10000.0 * RPM and cfg.simulation.exchange_every == 2
 
 

@@ -44,7 +44,7 @@ from .condensation import craig_bampton
 from .history import HistoryBuffers, kernel_record
 from .exchange import ExchangeState
 from .integrator import ShaftIntegrator, step_count
-from .step_kernels import _W_EQ, _W_EV, S_ITER
+from .step_kernels import W_EQ, W_EV, S_ITER
 from .structural_system import StructuralSystem
 from .parameters import IntegratorParameters, ShaftParameters
 from .static import StaticSolution, static_equilibrium
@@ -308,7 +308,7 @@ class CoSimDriver:
         tb, tr = self.integ_params.tracked_bearing, self.integ_params.tracked_roller
         m = 2 * self.n_bearings
         xch = self.exchange
-        qe, ve = integ.work[_W_EQ, :m], integ.work[_W_EV, :m]
+        qe, ve = integ.work[W_EQ, :m], integ.work[W_EV, :m]
         bar = _progress(progress, self.n_steps - integ.step_index)
         fexc = np.empty(3)
         cache: dict = {}      # excitation samples taken ahead by the extrapolated blocks
@@ -340,7 +340,7 @@ class CoSimDriver:
                 xch.roller_row(n1)
                 r = hb.n_roller
                 hb.roller_step[r] = n1
-                qe, ve = integ.work[_W_EQ, :m], integ.work[_W_EV, :m]
+                qe, ve = integ.work[W_EQ, :m], integ.work[W_EV, :m]
                 hb.roller_kin[r, :, 0] = qe[0::2]
                 hb.roller_kin[r, :, 1] = qe[1::2]
                 hb.roller_kin[r, :, 2] = ve[0::2]

@@ -37,7 +37,7 @@ from .exchange import (N_XI, N_XQ, XI_EVERY, XI_LAST, XI_LAST_ROLLER,
                        kernel_contact_force_store, kernel_exchange_due, kernel_exchange_store,
                        kernel_extrapolate, kernel_extrapolate_contact_force)
 from .history import kernel_record
-from .step_kernels import _W_EQ, _W_EV, S_ITER, kernel_finish, kernel_start_step
+from .step_kernels import W_EQ, W_EV, S_ITER, kernel_finish, kernel_start_step
 
 N_ROLLER_COLUMNS = len(ROLLER_COLUMNS)
 
@@ -113,8 +113,8 @@ def run_fused_exchange(step_first, n_steps, speed, angle_offset, GT, const, Wp, 
     roller_dec = ints[I_ROLLER_DEC]
     tb = ints[I_TRACKED_BEARING]
     tr = ints[I_TRACKED_ROLLER]
-    qe = work[_W_EQ, :m]
-    ve = work[_W_EV, :m]
+    qe = work[W_EQ, :m]
+    ve = work[W_EV, :m]
     for s in range(n_steps):
         n1 = step_first + s + 1
         t = n1 * h
@@ -126,8 +126,8 @@ def run_fused_exchange(step_first, n_steps, speed, angle_offset, GT, const, Wp, 
         while True:
             if exchange:
                 for b in range(nb):
-                    evaluate_bearing(work[_W_EQ, 2 * b], work[_W_EQ, 2 * b + 1],
-                                     work[_W_EV, 2 * b], work[_W_EV, 2 * b + 1], speed, angle,
+                    evaluate_bearing(work[W_EQ, 2 * b], work[W_EQ, 2 * b + 1],
+                                     work[W_EV, 2 * b], work[W_EV, 2 * b + 1], speed, angle,
                                      kp, crown, sx, out)
                     F[2 * b] = out[0]
                     F[2 * b + 1] = out[1]
@@ -159,13 +159,13 @@ def run_fused_exchange(step_first, n_steps, speed, angle_offset, GT, const, Wp, 
             row = ints[I_ROLLER_ROW]
             r_step[row] = n1
             for b in range(nb):
-                r_kin[row, b, 0] = work[_W_EQ, 2 * b]
-                r_kin[row, b, 1] = work[_W_EQ, 2 * b + 1]
-                r_kin[row, b, 2] = work[_W_EV, 2 * b]
-                r_kin[row, b, 3] = work[_W_EV, 2 * b + 1]
+                r_kin[row, b, 0] = work[W_EQ, 2 * b]
+                r_kin[row, b, 1] = work[W_EQ, 2 * b + 1]
+                r_kin[row, b, 2] = work[W_EV, 2 * b]
+                r_kin[row, b, 3] = work[W_EV, 2 * b + 1]
                 r_kin[row, b, 4] = angle
-            evaluate_rollers(work[_W_EQ, 2 * tb], work[_W_EQ, 2 * tb + 1], work[_W_EV, 2 * tb],
-                             work[_W_EV, 2 * tb + 1], speed, angle, kp, crown, sx, table)
+            evaluate_rollers(work[W_EQ, 2 * tb], work[W_EQ, 2 * tb + 1], work[W_EV, 2 * tb],
+                             work[W_EV, 2 * tb + 1], speed, angle, kp, crown, sx, table)
             for c in range(7):
                 r_roll[row, c] = table[tr, c]
             ints[I_ROLLER_ROW] = row + 1
@@ -219,8 +219,8 @@ def run_extrapolated(step_first, n_max, speed, angle_offset, GT, const, Wp, Ws, 
     h = coef[0]
     F = np.empty(m)
     fexc = np.empty(3)
-    qe = work[_W_EQ, :m]
-    ve = work[_W_EV, :m]
+    qe = work[W_EQ, :m]
+    ve = work[W_EV, :m]
     for s in range(n_max):
         n1 = step_first + s + 1
         t = n1 * h

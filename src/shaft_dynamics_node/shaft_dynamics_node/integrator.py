@@ -65,8 +65,8 @@ from tribo_common.bearing_exchange import (
 
 from .parameters import IntegratorParameters
 from .step_kernels import (
-    _W_EQ,
-    _W_EV,
+    W_EQ,
+    W_EV,
     N_WORK_ROWS,
     S_ITER,
     S_NEWTON_FAILURES,
@@ -247,7 +247,7 @@ class ShaftIntegrator:
                           self.status)
         self._in_step = True
         m = 2 * self.n_bearings
-        return self.kinematics(self.step_index + 1, self.work[_W_EQ, :m], self.work[_W_EV, :m])
+        return self.kinematics(self.step_index + 1, self.work[W_EQ, :m], self.work[W_EV, :m])
 
     def finish_step(self, excitation, forces: BearingForcesSample) -> BearingKinematicsSample | None:
         """Consume the bearing answer; commit the step or ask for another evaluation.
@@ -281,7 +281,7 @@ class ShaftIntegrator:
             self._in_step = False
             return None
         m = 2 * self.n_bearings
-        return self.kinematics(n1, self.work[_W_EQ, :m], self.work[_W_EV, :m])
+        return self.kinematics(n1, self.work[W_EQ, :m], self.work[W_EV, :m])
 
     def step(self, bearings: BearingForceProvider, excitation,
              want_rollers: bool = False) -> BearingForcesSample:

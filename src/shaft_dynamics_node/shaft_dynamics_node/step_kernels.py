@@ -21,7 +21,7 @@ S_ITER, S_CONVERGED, S_NEWTON_FAILURES = range(3)
 # rows of the step scratch array: base acceleration, current iterate, evaluation point
 # (q, v at the seats), predictor at the seats, previous linearisation (F, q, v), seat
 # accelerations of the evaluation point
-_W_BASE, _W_AIT, _W_EQ, _W_EV, _W_PQ, _W_PV, _W_FREF, _W_QREF, _W_VREF, _W_AES = range(10)
+_W_BASE, _W_AIT, W_EQ, W_EV, _W_PQ, _W_PV, _W_FREF, _W_QREF, _W_VREF, _W_AES = range(10)
 N_WORK_ROWS = 10
 
 
@@ -236,8 +236,8 @@ def kernel_finish(GT, const, Wp, Ws, Pss, seat, coef, q, v, a, Fb, fprev, fexc,
     gh = coef[C_GAMMA] * h
     a_base = work[_W_BASE, :n]
     a_it = work[_W_AIT, :n]
-    qe = work[_W_EQ, :m]
-    ve = work[_W_EV, :m]
+    qe = work[W_EQ, :m]
+    ve = work[W_EV, :m]
     qp = work[_W_PQ, :m]
     vp = work[_W_PV, :m]
     if it == 0:
@@ -304,7 +304,7 @@ def kernel_start_step(q, v, a, seat, coef, work, status):
     m = 2 * seat.shape[0]
     kernel_begin(q, v, a, seat, coef, work[_W_PQ, :m], work[_W_PV, :m])
     for k in range(m):
-        work[_W_EQ, k] = work[_W_PQ, k]
-        work[_W_EV, k] = work[_W_PV, k]
+        work[W_EQ, k] = work[_W_PQ, k]
+        work[W_EV, k] = work[_W_PV, k]
     status[S_ITER] = 0
     status[S_CONVERGED] = 0

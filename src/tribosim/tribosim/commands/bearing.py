@@ -14,6 +14,8 @@ import argparse
 import math
 import sys
 
+from .options import add_config
+
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=float, required=True, metavar="RPM",
@@ -22,8 +24,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="radial load on the inner race along +y and +z, N")
     parser.add_argument("--model", choices=("dry", "lubricated"), default=None,
                         help="bearing model (default: simulation.model of the config)")
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration file (default: the paper preset)")
+    add_config(parser)
     parser.add_argument("--clearance", type=float, default=None, metavar="C",
                         help="override bearing.radial_clearance, m (negative = preload, "
                              "write --clearance=-2e-6 for the study's 2 um interference)")

@@ -27,12 +27,12 @@ import json
 import time
 from pathlib import Path
 
+from .options import add_config, add_no_progress, add_pool, add_time_step
 from .sweep import STUDY_SPEEDS
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration to start from (default: the paper preset)")
+    add_config(parser, "configuration to start from")
     parser.add_argument("--targets", required=True, metavar="FILE",
                         help="YAML file of target headline figures with values and weights")
     parser.add_argument("--vary", action="append", required=True, metavar="PATH=LOW:HIGH",
@@ -41,12 +41,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speeds", default=STUDY_SPEEDS, metavar="RPM",
                         help=f"speed grid of the figures that need one (resonances), rpm "
                              f"(default {STUDY_SPEEDS})")
-    parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="worker processes (default: the CPU count; 0: in this process)")
-    parser.add_argument("--scheduler", default="process", metavar="WHERE",
-                        help="where the evaluations run: 'process' (local pool, default), "
-                             "'local' (a Dask LocalCluster of --workers) or the address of "
-                             "a running Dask scheduler, e.g. tcp://host:8786")
+    add_pool(parser, "evaluations")
     parser.add_argument("--out", default="out/calibrate", metavar="DIR",
                         help="output folder (default out/calibrate)")
     parser.add_argument("--start", choices=("low", "high", "middle"), default="low",
@@ -60,9 +55,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--min-window", type=float, default=None, metavar="S",
                         help="shortest analysis window, s (default 0.1 with --fixed-time 0, "
                              "else min(0.1, the fixed time / 2))")
-    parser.add_argument("--time-step", type=float, default=None, metavar="S",
-                        help="integration time step, s (default simulation.time_step)")
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_time_step(parser)
+    add_no_progress(parser)
 
 
 def settings_for(fixed_time: float, min_window: float | None = None,

@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import argparse
 
+from .options import add_config
+
 
 def configure(parser: argparse.ArgumentParser) -> None:
     from tribosim.kernels import KERNEL_SETS
 
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration file (default: the paper preset)")
+    add_config(parser)
     parser.add_argument("--set", dest="sets", action="append", choices=KERNEL_SETS,
                         default=None,
                         help="kernel set: run (the ROS run's nodes) or embedded (in-process "

@@ -17,14 +17,15 @@ import argparse
 import math
 from pathlib import Path
 
+from .options import add_config
+
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", choices=("dry", "lubricated", "both"), default="both",
                         help="bearing model(s) (default both)")
     parser.add_argument("--speed", type=float, default=None, metavar="RPM",
                         help="speed of the frequency table, rpm (default simulation.speed)")
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration file (default: the paper preset)")
+    add_config(parser)
     parser.add_argument("--out", default="out/modes", metavar="DIR",
                         help="output folder of campbell.png/.csv (default out/modes)")
     parser.add_argument("--n-modes", type=int, default=10, metavar="N",

@@ -15,16 +15,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .options import add_config, add_operating_point, config_with_overrides
+
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration file (default: the paper preset)")
-    parser.add_argument("--speed", type=float, default=None, metavar="RPM",
-                        help="shaft speed, rpm (default simulation.speed)")
-    parser.add_argument("--model", choices=("dry", "lubricated"), default=None,
-                        help="bearing model (default simulation.model)")
-    parser.add_argument("--duration", type=float, default=None, metavar="S",
-                        help="simulated time, s (default simulation.duration)")
+    add_config(parser)
+    add_operating_point(parser)
     parser.add_argument("--out", default="params.yaml", metavar="FILE",
                         help="file to write (default params.yaml; '-' for stdout)")
 
@@ -34,10 +30,9 @@ def params_text(args: argparse.Namespace) -> str:
     import yaml
     from tribo_common.ros.params import params_document
 
-    from tribosim.commands.run import _config_with_overrides, check_steps
+    from tribosim.commands.run import check_steps
 
-    args.time_step = None
-    cfg = _config_with_overrides(args)
+    cfg = config_with_overrides(args)
     check_steps(cfg.simulation)
     raw = dict(cfg.raw)
     raw["simulation"] = cfg.simulation.model_dump()

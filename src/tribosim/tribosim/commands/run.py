@@ -18,24 +18,19 @@ import datetime as _dt
 import math
 from pathlib import Path
 
+from .options import add_config, add_operating_point, add_time_step, config_with_overrides
+
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--transport", choices=("embedded", "ros"), default="embedded",
                         help="in-process (embedded, default) or ROS 2 nodes (ros)")
-    parser.add_argument("--speed", type=float, default=None, metavar="RPM",
-                        help="shaft speed, rpm (default simulation.speed)")
-    parser.add_argument("--model", choices=("dry", "lubricated"), default=None,
-                        help="bearing model (default simulation.model)")
-    parser.add_argument("--duration", type=float, default=None, metavar="S",
-                        help="simulated time, s (default simulation.duration)")
-    parser.add_argument("--time-step", type=float, default=None, metavar="S",
-                        help="integration time step, s (default simulation.time_step)")
+    add_operating_point(parser)
+    add_time_step(parser)
     parser.add_argument("--exchange-every", type=int, default=None, metavar="K",
                         help="communication step: exchange with the bearing every K steps, "
                              "its tangent model in between (default simulation.exchange_every;"
                              " 1 = lockstep)")
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration file (default: the paper preset)")
+    add_config(parser)
     parser.add_argument("--out", default="out", metavar="DIR",
                         help="output folder (default out/); files go to DIR/NAME/")
     parser.add_argument("--name", default=None, metavar="NAME",
@@ -100,20 +95,9 @@ def check_steps(sim) -> None:
                          f"steps of {sim.time_step!r} s (>= {MIN_STEPS * sim.time_step:.3g} s)")
 
 
-def _config_with_overrides(args: argparse.Namespace):
-    """The configuration with the command line's overrides: a new validated Config
-    (a bad value is named as its field, e.g. ``simulation.speed``)."""
-    from tribosim.config import RPM, load_config
-
-    return load_config(args.config).with_overrides(
-        speed=args.speed * RPM if args.speed is not None else None, model=args.model,
-        duration=args.duration, time_step=args.time_step,
-        exchange_every=getattr(args, "exchange_every", None))
-
-
 def run(args: argparse.Namespace) -> int:
     check_options(args)
-    cfg = _config_with_overrides(args)
+    cfg = config_with_overrides(args)
     _warn_dry_exchange(cfg)
     check_steps(cfg.simulation)
     if args.transport == "ros":

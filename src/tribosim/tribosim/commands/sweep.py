@@ -30,6 +30,8 @@ import math
 import time
 from pathlib import Path
 
+from .options import add_config, add_no_progress, add_pool, add_time_step
+
 # the study's grid (tribosim.sweep.grid.STUDY_SPEEDS / STUDY_REFINE; not imported here
 # so that ``tribosim --help`` does not load numpy and the configuration models)
 STUDY_SPEEDS = "1000:21000:1000"
@@ -37,8 +39,7 @@ STUDY_REFINE = "12000:14000:250"
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--config", default=None, metavar="FILE",
-                        help="configuration file (default: the paper preset)")
+    add_config(parser)
     parser.add_argument("--models", default="dry,lubricated", metavar="LIST",
                         help="bearing models, comma separated (default dry,lubricated)")
     parser.add_argument("--speeds", default=STUDY_SPEEDS, metavar="RPM",
@@ -47,13 +48,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--refine", default=STUDY_REFINE, metavar="RPM",
                         help=f"refinement band, rpm, same syntax, 'none' for none "
                              f"(default {STUDY_REFINE})")
-    parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="worker processes (default: the CPU count; 0: in this process)")
-    parser.add_argument("--scheduler", default="process", metavar="WHERE",
-                        help="where the points run: 'process' (default: a local process "
-                             "pool), 'local' (a Dask LocalCluster of --workers processes) "
-                             "or the address of a running Dask scheduler, e.g. "
-                             "tcp://host:8786 (its workers; --workers is not used)")
+    add_pool(parser, "points")
     parser.add_argument("--transport", choices=("embedded", "ros"), default="embedded",
                         help="in-process fused loop (default) or one ROS 2 run per point")
     parser.add_argument("--out", default="out/sweep", metavar="DIR",
@@ -70,8 +65,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-time", type=float, default=None, metavar="S",
                         help="simulated-time cap per point, s (default 1.0; the ROS "
                              "transport always runs it)")
-    parser.add_argument("--time-step", type=float, default=None, metavar="S",
-                        help="integration time step, s (default simulation.time_step)")
+    add_time_step(parser)
     parser.add_argument("--resolve-resonance", action="store_true",
                         help="add 250 rpm points between the coarse neighbours of each "
                              "model's acceleration peak when it lies outside the refined "
@@ -83,7 +77,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                              "configuration field PATH (dotted, e.g. "
                              "bearing.radial_clearance=-2e-6:0:9, or PATH=V1,V2,...) and "
                              "write the headline figures per value; repeat for a grid")
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_no_progress(parser)
     parser.add_argument("--compare-film-models", action="store_true",
                         help="also compare isothermal, thermal (Murch-Wilson, Gupta) and "
                              "starved films, lubricated, at 1000/12500/21000 rpm: "

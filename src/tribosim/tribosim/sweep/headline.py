@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any, Iterable, Sequence
 
 from ..config import RPM
-from .result import SweepResult, _jsonable, percent_difference
+from .result import SweepResult, jsonable, percent_difference
 
 #: Speeds of the speed-specific figures, rpm.
 HIGH_RPM = 21000.0
@@ -191,7 +191,7 @@ def headline_document(res: SweepResult) -> dict[str, Any]:
     """``headline.json``: ``figures`` (key -> value), ``units``, ``descriptions`` and the
     run's clearance and configuration."""
     md = res.metadata
-    return _jsonable({
+    return jsonable({
         "figures": headline_figures(res),
         "units": dict(HEADLINE_UNITS),
         "descriptions": {k: d for k, _, d in HEADLINE_FIELDS},

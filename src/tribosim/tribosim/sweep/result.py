@@ -192,7 +192,7 @@ class SweepResult:
         """Everything of ``envelopes.json`` (nan -> None)."""
         res = self.resonances()
         shift = self.resonance_shift()
-        return _jsonable({
+        return jsonable({
             "metadata": self.metadata,
             "settings": self.settings.model_dump(),
             "teeth": self.teeth,
@@ -253,11 +253,11 @@ def _cell(v: Any) -> str:
     return str(v)
 
 
-def _jsonable(obj: Any) -> Any:
+def jsonable(obj: Any) -> Any:
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, (bool, np.bool_)):
         return bool(obj)
     if isinstance(obj, (int, np.integer)):

@@ -27,7 +27,7 @@ import numpy as np
 
 from .headline import HEADLINE_FIELDS, SCALAR_KEYS, headline_figures, write_headline
 from .point import PointResult, PointSettings, SweepPoint
-from .result import SweepResult, _jsonable
+from .result import SweepResult, jsonable
 
 
 # ------------------------------------------------------------------------------ fields
@@ -234,7 +234,7 @@ class StudyResult:
                "units": {k: u for k, u, _ in HEADLINE_FIELDS},
                "runs": [{"values": dict(zip(self.paths, vals)), "figures": fig}
                         for vals, fig in zip(self.values, self.figures)]}
-        path.write_text(json.dumps(_jsonable(doc), indent=1, allow_nan=False))
+        path.write_text(json.dumps(jsonable(doc), indent=1, allow_nan=False))
         return path
 
     def plot(self, out: str | Path) -> list[Path]:
