@@ -18,6 +18,23 @@ import threading
 from pathlib import Path
 from typing import Callable, Optional
 
+#: Exit code of a run whose node (other than the master) exited before the end.
+EXIT_NODE_EXITED = 6
+
+
+def exit_text(name: str, code: Optional[int]) -> str:
+    """How a process ended, in words.
+
+    >>> exit_text("recorder", -9)
+    'recorder was killed by SIGKILL'
+    >>> exit_text("excitation", 2)
+    'excitation exited with code 2'
+    """
+    if code is not None and code < 0:
+        return f"{name} was killed by {signal.Signals(-code).name}"
+    return f"{name} exited with code {code}"
+
+
 
 def die_with_parent(sig: int = signal.SIGTERM) -> None:
     """In a child (``preexec_fn``): get ``sig`` when the parent thread ends (Linux prctl).

@@ -41,15 +41,13 @@ from .config import RPM, Config
 from .kernels import ensure_kernels
 from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
                     parameter_args, parse_nodes, run_roles)
-from .processes import NodeProcess, executable
+from .processes import EXIT_NODE_EXITED, NodeProcess, executable, exit_text
 from .side_process import SideProcess, join_quietly
 
 #: Where runs land, relative to the current directory.
 BAGS_DIR = Path("bags")
 OUT_DIR = Path("out")
 
-#: Exit code of a run whose node (other than the master) exited before the end.
-EXIT_NODE_EXITED = 6
 #: Absolute names of a run that the launcher remaps into the run's namespace
 #: (relative names follow ``__ns`` by themselves).
 ABSOLUTE_NAMES = ("/clock", "/recorder/status", "/recorder/stop", "/excitation_state",
@@ -105,19 +103,6 @@ class RunStopped(Exception):
 
 def _raise_stopped(signum, _frame):
     raise RunStopped(signum)
-
-
-def exit_text(name: str, code: Optional[int]) -> str:
-    """How a process ended, in words.
-
-    >>> exit_text("recorder", -9)
-    'recorder was killed by SIGKILL'
-    >>> exit_text("excitation", 2)
-    'excitation exited with code 2'
-    """
-    if code is not None and code < 0:
-        return f"{name} was killed by {signal.Signals(-code).name}"
-    return f"{name} exited with code {code}"
 
 
 def check_output_dirs(run_dir: Path, bag_dir: Optional[Path]) -> None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 import time
 
-from ..processes import NodeProcess
+from ..processes import EXIT_NODE_EXITED, NodeProcess, exit_text
 
 
 class RemoteMasterFollower:
@@ -53,7 +53,6 @@ class RemoteMasterFollower:
         master that disappears without an outcome fails the run after ``timeout`` s; a
         local node that exits first fails it at once. (rc, message).
         """
-        from ..ros_run import EXIT_NODE_EXITED, exit_text
         from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_ERROR, EXIT_PEER_TIMEOUT
 
         namespace, node = self.namespace, self.node

@@ -1,0 +1,133 @@
+"""The project's import graph: no cycles (function-level imports included, where a cycle
+hides from the interpreter until the function runs), and every module imports on its
+own, in a fresh interpreter state, whatever was imported before it."""
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGES = ("tribo_common", "tribo_bearing_node", "shaft_dynamics_node", "excitation_node",
+            "tribosim")
+
+
+def _modules() -> dict[str, Path]:
+    """Dotted name -> file of every module of the five packages."""
+    mods = {}
+    for pkg in PACKAGES:
+        base = ROOT / "src" / pkg
+        for f in sorted((base / pkg).rglob("*.py")):
+            parts = list(f.relative_to(base).with_suffix("").parts)
+            if parts[-1] == "__init__":
+                parts = parts[:-1]
+            mods[".".join(parts)] = f
+    return mods
+
+
+def _imports(name: str, path: Path, known: set[str]) -> set[str]:
+    """Project modules that ``name`` imports anywhere in its source (``TYPE_CHECKING``
+    blocks excluded: they never run)."""
+    tree = ast.parse(path.read_text())
+    is_pkg = path.name == "__init__.py"
+    here = name.split(".") if is_pkg else name.split(".")[:-1]
+
+    def type_checking(node) -> bool:
+        return isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
+
+    skip = {id(n) for t in ast.walk(tree) if type_checking(t) for n in ast.walk(t)}
+    out = set()
+    for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
+        targets = []
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                pkg = here[:len(here) - node.level + 1]
+                base = ".".join(pkg + ([node.module] if node.module else []))
+            targets = [base] + [f"{base}.{a.name}" for a in node.names]
+        for t in targets:
+            while t and t not in known:
+                t = t.rpartition(".")[0]
+            if t and t != name:
+                out.add(t)
+    return out
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index, low, stack, on, comps, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                comps.append(sorted(comp))
+
+    sys.setrecursionlimit(10000)
+    for v in graph:
+        if v not in index:
+            visit(v)
+    return comps
+
+
+def _package_of(name: str) -> str:
+    """A module's package prefix: ``a.b.c`` -> ``a.b`` (a package imports its children)."""
+    return name.rpartition(".")[0]
+
+
+def test_no_import_cycles():
+    mods = _modules()
+    known = set(mods)
+    # a package's __init__ importing its own submodule and that submodule importing a
+    # sibling through the package are one package, not a cycle: drop child -> parent
+    # edges (importing ``pkg.x`` runs ``pkg/__init__`` first anyway)
+    graph = {m: {t for t in _imports(m, f, known) if not m.startswith(t + ".")}
+             for m, f in mods.items()}
+    assert _cycles(graph) == []
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_every_module_imports_on_its_own():
+    names = [m for m in _modules() if not m.endswith("__main__")]
+    code = (
+        "import importlib, sys\n"
+        f"names = {names!r}\n"
+        f"roots = {PACKAGES!r}\n"
+        "bad = []\n"
+        "for n in names:\n"
+        "    for k in [k for k in sys.modules if k.split('.')[0] in roots]:\n"
+        "        del sys.modules[k]\n"
+        "    try:\n"
+        "        importlib.import_module(n)\n"
+        "    except Exception as exc:\n"
+        "        bad.append(f'{n}: {type(exc).__name__}: {exc}')\n"
+        "print('\\n'.join(bad))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=300, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert proc.stdout.strip() == "", proc.stdout
