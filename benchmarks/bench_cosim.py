@@ -31,6 +31,7 @@ Run: .venv/bin/python benchmarks/bench_cosim.py [--steps N] [--provider-steps N]
 from __future__ import annotations
 
 import argparse
+import math
 import contextlib
 import cProfile
 import io
@@ -51,7 +52,9 @@ def banner(text: str) -> None:
     print(f"\n== {text} " + "=" * max(0, 74 - len(text)))
 
 
-def bench_paths(raw, n_steps: int, n_provider: int):
+def bench_paths(raw, n_steps: int, n_provider: int, repeats: int = 5):
+    """Steps/s of each in-process path, best of ``repeats`` runs (this 2-core machine's
+    speed moves within seconds: the best run is the one least disturbed)."""
     h = float(raw["simulation"]["time_step"])
     out = {}
     CoSimulation(raw).run(20 * h)                                  # compile / load caches
@@ -66,16 +69,19 @@ def bench_paths(raw, n_steps: int, n_provider: int):
              {**raw, "integrator": {"reduction": "craig_bampton", "interior_modes": 20}},
              "fused", n_steps)):
         CoSimulation(cfg).run(20 * h, path=path)                   # warm this variant
-        cs = CoSimulation(cfg)
-        t0 = time.perf_counter()
-        res = cs.run(steps * h, path=path)
-        wall = time.perf_counter() - t0
-        tm = cs.driver.timing
-        out[label] = dict(steps=steps, wall=wall, loop=tm["loop"], init=tm["initialize"],
+        wall = loop = math.inf
+        for _ in range(repeats):
+            cs = CoSimulation(cfg)
+            t0 = time.perf_counter()
+            res = cs.run(steps * h, path=path)
+            wall = min(wall, time.perf_counter() - t0)
+            tm = cs.driver.timing
+            loop = min(loop, tm["loop"])
+        out[label] = dict(steps=steps, wall=wall, loop=loop, init=tm["initialize"],
                           exc=tm["excitation"], evals=float(np.mean(res.evaluations[1:])),
                           ndof=cs.driver.system.n_dof)
         print(f"{label:<38} {steps:>7} steps  total {wall:7.3f} s  "
-              f"({steps / wall:9.0f} steps/s)  loop only {steps / tm['loop']:9.0f} steps/s  "
+              f"({steps / wall:9.0f} steps/s)  loop only {steps / loop:9.0f} steps/s  "
               f"[init {1e3 * tm['initialize']:.1f} ms, excitation {1e3 * tm['excitation']:.1f} ms, "
               f"{out[label]['evals']:.2f} bearing calls/bearing/step, {out[label]['ndof']} DOFs]")
     return out
@@ -315,6 +321,8 @@ def main() -> int:
     ap.add_argument("--provider-steps", type=int, default=10000)
     ap.add_argument("--ross-steps", type=int, default=None,
                     help="ROSS steps (default: the same as --steps)")
+    ap.add_argument("--repeats", type=int, default=5,
+                    help="runs of each in-process path, the best one reported (default 5)")
     args = ap.parse_args()
     raw = load_yaml()
     sim = raw["simulation"]
@@ -325,7 +333,7 @@ def main() -> int:
           f"{raw['shaft']['elements_per_half_span']} elements per half span")
 
     banner("in-process co-simulation (this project)")
-    ours = bench_paths(raw, args.steps, args.provider_steps)
+    ours = bench_paths(raw, args.steps, args.provider_steps, args.repeats)
 
     banner("ROSS Newmark, same shaft, linear bearings")
     try:

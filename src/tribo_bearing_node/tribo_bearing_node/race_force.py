@@ -172,11 +172,12 @@ def _film_solutions(y: float, z: float, cph: float, sph: float, ctx, p: np.ndarr
     (Z, N_SOLUTION) table (:func:`.film_load.film_load_solutions`: Q, delta, h, K_c,
     dK_c, h', h'', iterations, converged 1.0/0.0)."""
     nz = int(p[P_Z])
-    s = np.empty(nz)
+    buf = np.empty(nz * (N_SOLUTION + 1))   # one allocation: the table, then the s_j
+    sol = buf[:nz * N_SOLUTION].reshape((nz, N_SOLUTION))
+    s = buf[nz * N_SOLUTION:]
     for j in range(nz):
         ct, st = _roller_trig(j, cph, sph, p)
         s[j] = 0.5 * (z * ct + y * st) - p[P_CLEARANCE]
-    sol = np.empty((nz, N_SOLUTION))
     film_load_solutions(s, ctx, p, crown, sol)
     return sol
 
