@@ -3,6 +3,7 @@ outside the repository, with the default configuration shipped as package data."
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -27,6 +28,33 @@ def test_default_config_is_found_through_the_one_lookup():
     from tribosim.config import DEFAULT_CONFIG
 
     assert DEFAULT_CONFIG == packaged_preset() and DEFAULT_CONFIG.is_file()
+
+
+def _seed_numba_cache(site: Path) -> int:
+    """Copy the source tree's numba cache (``__pycache__/*.nbi``, ``*.nbc`` and the
+    ``*.deps`` fingerprints of tribo_common.numba_cache) beside the installed copies of
+    the same modules; returns the number of files copied.
+
+    Numba keys a cache entry on the content hash of its defining file (and the
+    ``.deps`` fingerprints hash file names and contents, not paths), so an installed
+    module identical to its source loads the kernels the suite already compiled instead
+    of compiling them again (about 2.5 min of the test's 2.5 min on this machine). An
+    entry that does not match is ignored by numba and the kernel compiles, as before.
+    That the kernels compile from an empty cache is what .ci/run's first command
+    (``make run`` from a clean clone) proves on every submission.
+    """
+    n = 0
+    for name in PACKAGES:
+        src_pkg = ROOT / "src" / name / name
+        for cached in src_pkg.rglob("__pycache__/*"):
+            if cached.suffix not in (".nbi", ".nbc", ".deps"):
+                continue
+            dest = site / name / cached.relative_to(src_pkg)
+            if dest.parent.parent.is_dir():          # the module's folder is installed
+                dest.parent.mkdir(exist_ok=True)
+                shutil.copy2(cached, dest)
+                n += 1
+    return n
 
 
 @pytest.mark.slow
@@ -65,6 +93,7 @@ def test_non_editable_install_runs_the_bearing_command(tmp_path):
                           *sorted(str(w) for w in wheels.glob("*.whl"))],
                          capture_output=True, text=True, timeout=240, env=env, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-3000:]
+    _seed_numba_cache(Path(site))
     where = subprocess.run([str(py), "-c", "import tribosim, tribo_common; "
                             "print(tribosim.__file__); print(tribo_common.__file__)"],
                            capture_output=True, text=True, timeout=60, env=env, cwd=tmp_path)
@@ -73,9 +102,9 @@ def test_non_editable_install_runs_the_bearing_command(tmp_path):
         assert str(venv) in line, f"imported from {line}, not from the non-editable install"
     run = subprocess.run([str(venv / "bin" / "tribosim"), "bearing", "--speed", "12500",
                           "--load", "1500", "0"],
-                         # the installed copy's numba cache is cold: the bearing kernels
-                         # compile here (about 30 s unloaded, several times that on a
-                         # loaded 2-core machine)
+                         # the installed copy's numba cache is seeded from the source
+                         # tree's (_seed_numba_cache); a kernel whose cache is missing or
+                         # stale compiles here (minutes on a loaded 2-core machine)
                          capture_output=True, text=True, timeout=600, env=env, cwd=tmp_path)
     assert run.returncode == 0, run.stderr[-3000:]
     here = subprocess.run([sys.executable, "-m", "tribosim.cli", "bearing", "--speed", "12500",
