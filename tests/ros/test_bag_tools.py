@@ -349,18 +349,16 @@ DURATION = 2.0e-3            # s: 400 steps of the preset's 5 us
 
 
 @pytest.fixture(scope="module")
-def ros_run(tmp_path_factory):
-    """A short full ROS co-simulation of the preset, recorded (bags/full) by the launcher."""
-    work = tmp_path_factory.mktemp("rosrun")
-    out = subprocess.run([TRIBOSIM, "run", "--transport", "ros", "--name", "full",
-                          "--duration", str(DURATION), "--exchange-every", "1"],   # lockstep
-                         cwd=work, capture_output=True, text=True,
-                         timeout=600)
-    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
-    return work, work / "bags" / "full"
+def ros_run(lockstep_run):
+    """A short full ROS co-simulation of the preset, recorded by the launcher: the
+    session's ``tribosim run --transport ros --duration 0.002 --exchange-every 1``
+    (tests/ros/shared_runs.py, shared with test_cosim_ros.py); its run folder and bag."""
+    assert lockstep_run.cfg.simulation.duration == DURATION
+    assert lockstep_run.cfg.simulation.exchange_every == 1           # lockstep
+    return lockstep_run.run_dir, lockstep_run.bag_dir
 
 
-def test_export_of_a_ros_run_matches_the_in_process_result(ros_run):
+def test_export_of_a_ros_run_matches_the_in_process_result(ros_run, tmp_path):
     """What crosses the wire unchanged -- the bearing model's tangent matrices and film
     diagnostics per step, the excitation per step -- exported from the bag equals the
     in-process (embedded) co-simulation of the same configuration bit for bit."""
@@ -368,7 +366,8 @@ def test_export_of_a_ros_run_matches_the_in_process_result(ros_run):
 
     from tribosim.cosim_result import CoSimResult
 
-    work, bag_dir = ros_run
+    _, bag_dir = ros_run
+    work = tmp_path
     info = json.loads(tribosim("info", str(bag_dir), "--json").stdout)
     assert info["complete"] and info["metadata_mismatches"] == []
     res = subprocess.run([TRIBOSIM, "run", "--transport", "embedded", "--name", "inproc",
@@ -409,8 +408,8 @@ def test_export_of_a_ros_run_matches_the_in_process_result(ros_run):
 
 
 def test_verify_a_ros_run_against_the_same_model_and_a_changed_viscosity(ros_run, start_process, tmp_path):
-    work, bag_dir = ros_run
-    params = work / "out" / "full" / "params.yaml"          # what the run's nodes were given
+    run_dir, bag_dir = ros_run
+    params = run_dir / "params.yaml"                        # what the run's nodes were given
     assert params.is_file()
     _start_bearing_service(start_process, params, "/full/same")
     _start_bearing_service(start_process, params, "/full/visc", "-p", "lubricant.dynamic_viscosity:=0.1")

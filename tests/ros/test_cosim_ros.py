@@ -1,7 +1,9 @@
 """The ROS 2 co-simulation end to end: four processes in lockstep, recorded.
 
-- the ROS run and the in-process run of the same configuration give the same time
-  histories (relative difference <= 1e-9; in fact bit-identical);
+- the ROS run (the session's ``lockstep_run``, tests/ros/shared_runs.py: the preset in
+  lockstep, 400 steps, recorded by ``tribosim run --transport ros``) and the in-process
+  run of the same configuration give the same time histories (relative difference
+  <= 1e-9; in fact bit-identical);
 - the bag holds every step's kinematics and excitation and every request/response
   pair of the bearing service, decodes completely with mcap-ros2-support and with
   rclpy's deserialiser, and its metadata.yaml matches the file;
@@ -11,7 +13,6 @@
 from __future__ import annotations
 
 import collections
-import os
 import time
 from pathlib import Path
 
@@ -25,12 +26,12 @@ from tribosim.config import Config, load_config
 from tribosim.cosim import CoSimulation
 from tribosim.cosim_result import CoSimResult
 from tribosim.processes import NodeProcess, executable
-from tribosim.ros_run import run_ros, write_run_files
+from tribosim.ros_run import write_run_files
 
 pytestmark = pytest.mark.ros
 
 N_STEPS = 400          # 2 ms of simulated time at 5 us
-DECIMATION = 50        # per-roller states every 50 steps
+DECIMATION = 50        # per-roller states every 50 steps (the peer-kill runs)
 
 
 def _config(duration: float) -> Config:
@@ -41,18 +42,11 @@ def _config(duration: float) -> Config:
 
 
 @pytest.fixture(scope="module")
-def ros_run(tmp_path_factory):
-    """One recorded ROS run in a scratch directory (bags/ and out/ land there)."""
-    work = tmp_path_factory.mktemp("rosrun")
-    cwd = os.getcwd()
-    os.chdir(work)
-    try:
-        cfg = _config(N_STEPS * 5e-6)
-        res = run_ros(cfg, run_name="lockstep", record=True, quiet=True)
-    finally:
-        os.chdir(cwd)
-    assert res.returncode == 0, res.message
-    return cfg, work / res.run_dir, work / res.bag_dir
+def ros_run(lockstep_run):
+    """(config, run folder, bag folder) of the session's recorded lockstep run."""
+    cfg = lockstep_run.cfg
+    assert cfg.simulation.exchange_every == 1 and lockstep_run.n_steps == N_STEPS
+    return cfg, lockstep_run.run_dir, lockstep_run.bag_dir
 
 
 def _mcap(bag_dir: Path) -> Path:
@@ -100,7 +94,8 @@ def _raw_messages(mcap_path: Path):
 def test_bag_holds_every_step_and_exchange(ros_run):
     from rclpy.serialization import deserialize_message
 
-    _, _, bag_dir = ros_run
+    cfg, _, bag_dir = ros_run
+    every_rollers = cfg.simulation.roller_decimation
     steps = collections.defaultdict(list)
     events = collections.Counter()
     with_rollers = []       # steps whose response carries the per-roller states
@@ -124,7 +119,7 @@ def test_bag_holds_every_step_and_exchange(ros_run):
     assert sorted(steps["/excitation_state"]) == every
     # the per-roller states travel once, in the responses every roller_decimation steps;
     # /roller_states only with --roller-topic (test_run_lifetime.py)
-    assert sorted(with_rollers) == list(range(DECIMATION, N_STEPS + 1, DECIMATION))
+    assert sorted(with_rollers) == list(range(every_rollers, N_STEPS + 1, every_rollers))
     assert "/roller_states" not in types
     from service_msgs.msg import ServiceEventInfo
     for step in every:

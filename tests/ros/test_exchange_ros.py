@@ -1,7 +1,11 @@
 """The communication step over ROS 2: for K = 10 (both models) and K = 1 (dry; the
 lubricated lockstep is test_cosim_ros.py) the ROS run equals the in-process run
 bit for bit, and the bag holds exactly the exchanges (request/response events and
-kinematics), the excitation every K-th step, and K in its run metadata."""
+kinematics), the excitation every K-th step, and K in its run metadata.
+
+The two K = 10 runs are the session's ``model_pair_runs`` (tests/ros/shared_runs.py:
+started at once by the launcher, dry at 6000 rpm, lubricated at 12,500 rpm with
+--roller-topic), the dry lockstep is this module's own run."""
 from __future__ import annotations
 
 import collections
@@ -33,7 +37,15 @@ def _config(model: str, every: int) -> Config:
 @pytest.fixture(scope="module", params=[("lubricated", 10), ("dry", 10), ("dry", 1)],
                 ids=lambda p: f"{p[0]}-K{p[1]}")
 def exchange_run(request, tmp_path_factory):
+    """(config, run folder, bag folder, started with --roller-topic) of a finished run."""
     model, every = request.param
+    if every == 10:                 # the shared pair's run of this model
+        run = request.getfixturevalue("model_pair_runs")[model]
+        assert run.returncode == 0, run.output[-3000:]
+        sim = run.cfg.simulation
+        assert (sim.model, sim.exchange_every, run.n_steps, sim.roller_decimation) == \
+            (model, every, N_STEPS, DECIMATION)
+        return run.cfg, run.run_dir, run.bag_dir, run.roller_topic
     work = tmp_path_factory.mktemp(f"xrun_{model}_{every}")
     cwd = os.getcwd()
     os.chdir(work)
@@ -43,11 +55,11 @@ def exchange_run(request, tmp_path_factory):
     finally:
         os.chdir(cwd)
     assert res.returncode == 0, res.message
-    return cfg, work / res.run_dir, work / res.bag_dir
+    return cfg, work / res.run_dir, work / res.bag_dir, False
 
 
 def test_ros_run_equals_in_process_run_bit_for_bit(exchange_run):
-    cfg, run_dir, _ = exchange_run
+    cfg, run_dir, _, _ = exchange_run
     ros = CoSimResult.from_npz(run_dir / "result.npz")
     sim = CoSimulation(cfg)
     local = sim.run(cfg.simulation.duration, path="fused")
@@ -65,7 +77,7 @@ def test_bag_holds_the_exchanges_and_k(exchange_run):
 
     from tribosim.bag import Bag
 
-    cfg, run_dir, bag_dir = exchange_run
+    cfg, run_dir, bag_dir, roller_topic = exchange_run
     every = cfg.simulation.exchange_every
     meta = CoSimResult.from_npz(run_dir / "result.npz").metadata
     steps = collections.defaultdict(list)
@@ -73,7 +85,8 @@ def test_bag_holds_the_exchanges_and_k(exchange_run):
     with_rollers = []       # exchanges whose response carries the per-roller states
     for schema, channel, message in _raw_messages(_mcap(bag_dir)):
         msg = deserialize_message(message.data, get_message(schema.name))
-        assert channel.topic != "/roller_states"   # only with --roller-topic
+        # only with --roller-topic (test_run_lifetime.py asserts what it holds)
+        assert roller_topic or channel.topic != "/roller_states"
         if channel.topic in ("/bearing_kinematics", "/excitation_state"):
             steps[channel.topic].append(msg.step)
         elif channel.topic.endswith("/_service_event"):

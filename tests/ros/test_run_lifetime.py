@@ -1,9 +1,13 @@
-"""``tribosim run --transport ros`` as a user runs it: cold start, isolation, lifetime.
+"""``tribosim run --transport ros`` as a user runs it: isolation, lifetime, roller topic.
 
-- cold numba cache (NUMBA_CACHE_DIR a new empty folder for every process), roller
-  states on: the run completes (it used to stop at step 10 with "went silent");
-- two runs at once in one ROS_DOMAIN_ID (dry and lubricated, so a mix-up shows):
-  each equals the in-process run of its configuration, each bag holds each step once;
+- two runs at once in one ROS_DOMAIN_ID (dry and lubricated, so a mix-up shows; the
+  session's ``model_pair_runs``, tests/ros/shared_runs.py): each equals the in-process
+  run of its configuration, each bag holds each step once;
+- roller states on with --roller-topic (the lubricated run of that pair): the master
+  republishes each response's roller states as they came. The same run from a cold
+  numba cache (it used to stop at the first roller-state request with "went silent")
+  is .ci/run's first command, ``make run`` from a clean clone (roller states every 10
+  steps, 1000 steps): this suite runs on the cache that command wrote;
 - SIGTERM to the launcher: every node it started is gone, the bag is closed and says
   the run was aborted, the exit code is 143; SIGKILL to the launcher: the nodes die too;
 - a node that fails at start-up (the excitation process made to exit with code 2
@@ -16,14 +20,13 @@ from __future__ import annotations
 import math
 import os
 import signal
-import subprocess
-import sys
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_runs import Launcher, assert_equal_columns
+from shared_runs import finish as _finish
 
 from tribosim.config import Config, load_config
 from tribosim.cosim import CoSimulation
@@ -31,38 +34,9 @@ from tribosim.cosim_result import CoSimResult
 
 pytestmark = pytest.mark.ros
 
-TRIBOSIM = str(Path(sys.executable).parent / "tribosim")
-
-
-class Launcher(subprocess.Popen):
-    """``tribosim run --transport ros ARGS`` with its output collected by a thread."""
-
-    def __init__(self, args, cwd, env=None):
-        super().__init__([TRIBOSIM, "run", "--transport", "ros", *args], cwd=cwd,
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                         env={**os.environ, **(env or {})}, start_new_session=True)
-        self.lines: list[str] = []
-        self._pump = threading.Thread(target=lambda: self.lines.extend(self.stdout), daemon=True)
-        self._pump.start()
-
-    @property
-    def text(self) -> str:
-        return "".join(self.lines)
-
 
 def _start(args, cwd, env=None) -> Launcher:
     return Launcher(args, cwd, env)
-
-
-def _finish(p: Launcher, timeout: float) -> str:
-    try:
-        p.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
-        raise AssertionError(f"tribosim run did not finish in {timeout} s:\n{p.text}") from None
-    p._pump.join(timeout=10)
-    return p.text
 
 
 def _children(pid: int) -> list[int]:
@@ -97,8 +71,9 @@ def _wait_gone(pids, timeout: float) -> list[int]:
     return [p for p in pids if _alive(p)]
 
 
-def _in_process(model: str, duration: float, speed_rpm: float | None = None) -> dict:
-    cfg = load_config()
+def _in_process(model: str, duration: float, speed_rpm: float | None = None,
+                config: Config | None = None) -> dict:
+    cfg = config or load_config()
     sim = {**cfg.raw["simulation"], "duration": duration, "model": model}
     if speed_rpm is not None:
         sim["speed"] = speed_rpm * 2 * np.pi / 60
@@ -106,19 +81,7 @@ def _in_process(model: str, duration: float, speed_rpm: float | None = None) -> 
     return CoSimulation(cfg).run(duration, path="provider").columns()
 
 
-def _assert_equal_columns(got: dict, ref: dict) -> None:
-    assert set(got) == set(ref)
-    for name, r in ref.items():
-        r, g = np.asarray(r), np.asarray(got[name])
-        assert g.shape == r.shape, name
-        if np.issubdtype(r.dtype, np.floating):
-            # bit-identical in practice; 1e-9 relative as the lockstep test allows
-            scale = np.maximum(np.abs(r), np.finfo(float).tiny)
-            ok = np.isfinite(r)
-            assert np.array_equal(np.isfinite(g), ok), name
-            assert (np.abs(g[ok] - r[ok]) / scale[ok]).max(initial=0.0) <= 1e-9, name
-        else:
-            assert np.array_equal(g, r), name
+_assert_equal_columns = assert_equal_columns
 
 
 def _bag_summary(bag_dir: Path):
@@ -127,28 +90,25 @@ def _bag_summary(bag_dir: Path):
     return Bag(bag_dir).summary()
 
 
-def test_cold_numba_cache_run_with_roller_states(tmp_path):
-    """Every process compiles from nothing; the first roller-state request is step 10;
-    with --roller-topic the master republishes each response's roller states as they
-    came (the bag has them twice: /roller_states equals the response events')."""
+def test_roller_topic_republishes_the_responses_roller_states(model_pair_runs):
+    """With --roller-topic the master republishes each response's roller states as they
+    came (the bag has them twice: /roller_states equals the response events'); the
+    first roller-state request is step roller_decimation."""
     from tribosim.bag import Bag, service_exchanges
 
-    cache = tmp_path / "numba_cache"
-    cache.mkdir()
-    p = _start(["--duration", "0.0002", "--name", "cold", "--out", "out", "--roller-topic"],
-               tmp_path, env={"NUMBA_CACHE_DIR": str(cache)})
-    out = _finish(p, timeout=400)
-    assert p.returncode == 0, out
-    assert any(cache.rglob("*.nbi")), "the run did not compile into the empty cache"
-    bag = Bag(tmp_path / "bags" / "cold")
+    run = model_pair_runs["lubricated"]
+    assert run.roller_topic and run.returncode == 0, run.output
+    n, every = run.n_steps, run.cfg.simulation.roller_decimation
+    assert (n, every) == (400, 50) and run.cfg.simulation.exchange_every == 10
+    bag = Bag(run.bag_dir)
     s = bag.summary()
-    assert s.topics["/roller_states"].count == 40 // 10, out   # roller_decimation 10
-    assert s.outcome == {"status": "completed", "text": "completed 40 of 40 steps"}
+    assert s.topics["/roller_states"].count == n // every, run.output
+    assert s.outcome == {"status": "completed", "text": f"completed {n} of {n} steps"}
     responses = {c.response.forces.step: c.response.forces
                  for c in service_exchanges(bag, "/compute_bearing_forces/_service_event")
                  if c.response.forces.roller_count}
     published = {m.message.step: m.message for m in bag.messages(["/roller_states"])}
-    assert sorted(published) == sorted(responses) == [10, 20, 30, 40]
+    assert sorted(published) == sorted(responses) == list(range(every, n + 1, every))
     for step, got in published.items():
         ref = responses[step]
         assert got.roller_count == ref.roller_count == 17, step
@@ -156,25 +116,24 @@ def test_cold_numba_cache_run_with_roller_states(tmp_path):
         assert list(got.roller_table) == list(ref.roller_table), step
 
 
-def test_two_runs_in_one_domain_equal_their_solo_runs(tmp_path):
-    runs = {"dry": ["--model", "dry", "--speed", "6000"],
-            "lubricated": ["--model", "lubricated", "--speed", "12500"]}
-    procs = {m: _start([*a, "--duration", "0.0005", "--name", m, "--out", "out"], tmp_path)
-             for m, a in runs.items()}
-    outs = {m: _finish(p, timeout=300) for m, p in procs.items()}
-    for m, p in procs.items():
-        assert p.returncode == 0, outs[m]
+def test_two_runs_in_one_domain_equal_their_solo_runs(model_pair_runs):
+    for p in model_pair_runs.values():
+        assert p.returncode == 0, p.output
     for m, speed in (("dry", 6000.0), ("lubricated", 12500.0)):
-        got = CoSimResult.from_npz(tmp_path / "out" / m / "result.npz").columns()
-        _assert_equal_columns(got, _in_process(m, 0.0005, speed))
-        s = _bag_summary(tmp_path / "bags" / m)
-        # 100 steps at the preset's communication step K: 100 / K exchanges + the initial
-        # state, one kinematics message and two service events (request, response) each;
-        # the other run's messages would double them
-        k = load_config().simulation.exchange_every
-        assert 100 % k == 0
-        assert s.topics["/bearing_kinematics"].count == 100 // k + 1
-        assert s.topics["/compute_bearing_forces/_service_event"].count == 2 * (100 // k + 1)
+        run = model_pair_runs[m]
+        got = CoSimResult.from_npz(run.run_dir / "result.npz").columns()
+        n = run.n_steps
+        # the run's --config: the preset with per-roller states every 50 steps
+        _assert_equal_columns(got, _in_process(m, run.cfg.simulation.duration, speed,
+                                               config=load_config(run.work / "config.yaml")))
+        s = _bag_summary(run.bag_dir)
+        # n steps at the communication step K: n / K exchanges + the initial state, one
+        # kinematics message and two service events (request, response) each; the other
+        # run's messages would double them
+        k = run.cfg.simulation.exchange_every
+        assert n % k == 0
+        assert s.topics["/bearing_kinematics"].count == n // k + 1
+        assert s.topics["/compute_bearing_forces/_service_event"].count == 2 * (n // k + 1)
         assert s.outcome["status"] == "completed"
 
 
