@@ -113,10 +113,8 @@ class NodeProcess:
         return self.proc.returncode
 
 
-@pytest.fixture
-def start_process():
-    """Factory: ``start_process([exe, args...], status_topic=...)`` -> NodeProcess, all
-    stopped at teardown."""
+def _process_starter():
+    """The ``start_process`` factory and its teardown (generator: yields the factory)."""
     started: list[NodeProcess] = []
 
     def _start(argv: list[str], env: dict | None = None,
@@ -132,6 +130,20 @@ def start_process():
     _start.stop_all = stop_all      # ros_node stops them before its participant goes
     yield _start
     stop_all()
+
+
+@pytest.fixture
+def start_process():
+    """Factory: ``start_process([exe, args...], status_topic=...)`` -> NodeProcess, all
+    stopped at teardown."""
+    yield from _process_starter()
+
+
+@pytest.fixture(scope="module")
+def module_start_process():
+    """``start_process`` for processes shared by the tests of one module (a node that
+    several tests query and none changes), all stopped at the module's end."""
+    yield from _process_starter()
 
 
 @pytest.fixture
@@ -151,18 +163,8 @@ def python_peer(start_process):
     return _start
 
 
-@pytest.fixture
-def ros_node(start_process):
-    """An rclpy context and node in the test process, torn down afterwards.
-
-    Teardown stops the test's processes first and waits (at most 5 s) until their
-    nodes have left this node's graph, then destroys the node (and with it the
-    context's participant). Destroying a Fast DDS 2.14 participant while a discovery
-    callback of a departing peer is in flight can deadlock: seen once in CI, the test
-    process spun forever (GIL held, so no timeout fired) in rmw_destroy_node ->
-    DomainParticipant::set_listener against a receive thread's onReaderDiscovery
-    waiting for the participant's mutex (eProsima/Fast-DDS#6513 describes the spin).
-    """
+def _ros_node(start_process):
+    """The ``ros_node`` fixture's node and teardown (generator: yields the node)."""
     import rclpy
     from rclpy.context import Context
 
@@ -185,6 +187,28 @@ def ros_node(start_process):
     rclpy.shutdown(context=context)
 
 
+@pytest.fixture
+def ros_node(start_process):
+    """An rclpy context and node in the test process, torn down afterwards.
+
+    Teardown stops the test's processes first and waits (at most 5 s) until their
+    nodes have left this node's graph, then destroys the node (and with it the
+    context's participant). Destroying a Fast DDS 2.14 participant while a discovery
+    callback of a departing peer is in flight can deadlock: seen once in CI, the test
+    process spun forever (GIL held, so no timeout fired) in rmw_destroy_node ->
+    DomainParticipant::set_listener against a receive thread's onReaderDiscovery
+    waiting for the participant's mutex (eProsima/Fast-DDS#6513 describes the spin).
+    """
+    yield from _ros_node(start_process)
+
+
+@pytest.fixture(scope="module")
+def module_ros_node(module_start_process):
+    """``ros_node`` for the tests of one module (with ``module_start_process``: its
+    processes are stopped before the node goes)."""
+    yield from _ros_node(module_start_process)
+
+
 def spin_until(node, predicate, timeout: float) -> bool:
     """Spin the node's executor until predicate() is true or timeout (s) passes."""
     deadline = time.monotonic() + timeout
@@ -195,7 +219,7 @@ def spin_until(node, predicate, timeout: float) -> bool:
     return True
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def spin():
     return spin_until
 

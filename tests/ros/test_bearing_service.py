@@ -31,21 +31,23 @@ def _kin(step, y, z, ydot=(0.0, 0.0), zdot=(0.0, 0.0), speed=SPEED, n=2):
                                    np.full(n, speed), np.full(n, 0.37 * step))
 
 
-@pytest.fixture
-def service(start_process, tmp_path, ros_node, spin):
+def _start_service(start_process, tmp_path, ros_node, spin, service="/test_bearing",
+                   node="bearing_service"):
+    """A bearing service node serving ``service`` (node name ``node``), once ready; its
+    (call, in-process model) pair, ``call`` through a client of ``ros_node``."""
     cfg = load_config()
     _, params = write_run_files(cfg, tmp_path)
     proc = start_process([executable("bearing_service"), "--ros-args", "--params-file",
                           str(params), "-p", "model:=lubricated", "-p",
-                          "service_name:=/test_bearing"])
+                          f"service_name:={service}", "-r", f"__node:={node}"])
     # readiness over ROS: the node's latched ~/status, not its stdout
-    watch = StatusWatch([status_topic("", "bearing_service")], READY)
+    watch = StatusWatch([status_topic("", node)], READY)
     try:
-        assert watch.wait(status_topic("", "bearing_service"), timeout=120), \
-            "bearing_service never published ready on ~/status: " + "\n".join(proc.stderr_lines[-20:])
+        assert watch.wait(status_topic("", node), timeout=120), \
+            f"{node} never published ready on ~/status: " + "\n".join(proc.stderr_lines[-20:])
     finally:
         watch.close()
-    client = ros_node.create_client(ComputeBearingForces, "/test_bearing")
+    client = ros_node.create_client(ComputeBearingForces, service)
     assert client.wait_for_service(timeout_sec=30.0)
     model = BearingModel(BearingParameters.from_config(cfg.raw), model="lubricated")
 
@@ -55,6 +57,15 @@ def service(start_process, tmp_path, ros_node, spin):
         assert spin(ros_node, fut.done, 10.0), "no answer"
         return fut.result().forces
     return call, model
+
+
+@pytest.fixture(scope="module")
+def service(module_start_process, tmp_path_factory, module_ros_node, spin):
+    """One bearing service for the module's tests: each sends its own requests and
+    checks their answers (the node keeps no state between requests), so they need not
+    start a node each (about 1.3 s apiece here)."""
+    return _start_service(module_start_process, tmp_path_factory.mktemp("service"),
+                          module_ros_node, spin)
 
 
 ROLLER_FIELDS = ("angle", "contact_force", "film_thickness", "deformation",
@@ -103,11 +114,17 @@ def test_bad_request_gets_error_status_and_service_goes_on(service, mutate, fiel
     np.testing.assert_array_equal(ok.force, model.compute(good).force)
 
 
-def test_every_exchange_is_on_the_service_event_topic(service, ros_node, spin):
-    call, _ = service
+def test_every_exchange_is_on_the_service_event_topic(start_process, tmp_path,
+                                                      module_ros_node, spin):
+    """On a node of its own (the module's shared one has served other tests' requests,
+    which its transient-local event writer would replay): exactly this exchange's two
+    events."""
+    ros_node = module_ros_node
+    call, _ = _start_service(start_process, tmp_path, ros_node, spin,
+                             service="/test_bearing_events", node="bearing_service_events")
     events = []
-    sub = ros_node.create_subscription(ComputeBearingForces.Event, "/test_bearing/_service_event",
-                                       events.append,
+    sub = ros_node.create_subscription(ComputeBearingForces.Event,
+                                       "/test_bearing_events/_service_event", events.append,
                                        QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                                   durability=DurabilityPolicy.TRANSIENT_LOCAL))
     assert spin(ros_node, lambda: sub.get_publisher_count() >= 1, 30.0)
@@ -122,6 +139,7 @@ def test_every_exchange_is_on_the_service_event_topic(service, ros_node, spin):
     assert req.request[0].kinematics.step == 11 and list(req.request[0].kinematics.y) == [2e-6, 0.0]
     resp = next(e for e in events if e.info.event_type == ServiceEventInfo.RESPONSE_SENT)
     assert resp.response[0].forces.step == 11 and resp.response[0].forces.force_y[0] < 0.0
+    ros_node.destroy_subscription(sub)
 
 
 def test_status_is_latched_for_a_late_subscriber(service):
