@@ -23,6 +23,9 @@ from pathlib import Path
 
 import pytest
 
+sys.path.insert(0, str(Path(__file__).parent))
+import shared_runs  # noqa: E402  (tests/ros/shared_runs.py: the runs shared by the modules)
+
 PEERS = Path(__file__).parent / "peers"
 
 
@@ -110,10 +113,8 @@ class NodeProcess:
         return self.proc.returncode
 
 
-@pytest.fixture
-def start_process():
-    """Factory: ``start_process([exe, args...], status_topic=...)`` -> NodeProcess, all
-    stopped at teardown."""
+def _process_starter():
+    """The ``start_process`` factory and its teardown (generator: yields the factory)."""
     started: list[NodeProcess] = []
 
     def _start(argv: list[str], env: dict | None = None,
@@ -129,6 +130,20 @@ def start_process():
     _start.stop_all = stop_all      # ros_node stops them before its participant goes
     yield _start
     stop_all()
+
+
+@pytest.fixture
+def start_process():
+    """Factory: ``start_process([exe, args...], status_topic=...)`` -> NodeProcess, all
+    stopped at teardown."""
+    yield from _process_starter()
+
+
+@pytest.fixture(scope="module")
+def module_start_process():
+    """``start_process`` for processes shared by the tests of one module (a node that
+    several tests query and none changes), all stopped at the module's end."""
+    yield from _process_starter()
 
 
 @pytest.fixture
@@ -148,18 +163,8 @@ def python_peer(start_process):
     return _start
 
 
-@pytest.fixture
-def ros_node(start_process):
-    """An rclpy context and node in the test process, torn down afterwards.
-
-    Teardown stops the test's processes first and waits (at most 5 s) until their
-    nodes have left this node's graph, then destroys the node (and with it the
-    context's participant). Destroying a Fast DDS 2.14 participant while a discovery
-    callback of a departing peer is in flight can deadlock: seen once in CI, the test
-    process spun forever (GIL held, so no timeout fired) in rmw_destroy_node ->
-    DomainParticipant::set_listener against a receive thread's onReaderDiscovery
-    waiting for the participant's mutex (eProsima/Fast-DDS#6513 describes the spin).
-    """
+def _ros_node(start_process):
+    """The ``ros_node`` fixture's node and teardown (generator: yields the node)."""
     import rclpy
     from rclpy.context import Context
 
@@ -182,6 +187,28 @@ def ros_node(start_process):
     rclpy.shutdown(context=context)
 
 
+@pytest.fixture
+def ros_node(start_process):
+    """An rclpy context and node in the test process, torn down afterwards.
+
+    Teardown stops the test's processes first and waits (at most 5 s) until their
+    nodes have left this node's graph, then destroys the node (and with it the
+    context's participant). Destroying a Fast DDS 2.14 participant while a discovery
+    callback of a departing peer is in flight can deadlock: seen once in CI, the test
+    process spun forever (GIL held, so no timeout fired) in rmw_destroy_node ->
+    DomainParticipant::set_listener against a receive thread's onReaderDiscovery
+    waiting for the participant's mutex (eProsima/Fast-DDS#6513 describes the spin).
+    """
+    yield from _ros_node(start_process)
+
+
+@pytest.fixture(scope="module")
+def module_ros_node(module_start_process):
+    """``ros_node`` for the tests of one module (with ``module_start_process``: its
+    processes are stopped before the node goes)."""
+    yield from _ros_node(module_start_process)
+
+
 def spin_until(node, predicate, timeout: float) -> bool:
     """Spin the node's executor until predicate() is true or timeout (s) passes."""
     deadline = time.monotonic() + timeout
@@ -192,6 +219,35 @@ def spin_until(node, predicate, timeout: float) -> bool:
     return True
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def spin():
     return spin_until
+
+
+# -- ROS runs shared between the test modules (tests/ros/shared_runs.py) -----------------
+@pytest.fixture(scope="session")
+def lockstep_run(tmp_path_factory):
+    """``tribosim run --transport ros --duration 0.002 --exchange-every 1``: the preset
+    (lubricated, 12,500 rpm, per-roller states every 10 steps) in lockstep, 400 steps,
+    recorded to bags/lockstep (test_cosim_ros.py, test_bag_tools.py)."""
+    work = tmp_path_factory.mktemp("lockstep")
+    run = shared_runs.launch_runs(
+        work, {"lockstep": {"duration": 0.002, "exchange_every": 1}}, timeout=600)["lockstep"]
+    assert run.returncode == 0, run.output[-3000:]
+    return run
+
+
+@pytest.fixture(scope="session")
+def model_pair_runs(tmp_path_factory):
+    """Two runs started at once in the suite's ROS_DOMAIN_ID: ``dry`` at 6000 rpm and
+    ``lubricated`` at 12,500 rpm with ``--roller-topic``, both K = 10, 400 steps, the
+    preset with per-roller states every 50 steps (test_run_lifetime.py,
+    test_exchange_ros.py). The launchers' exit codes are asserted by the tests."""
+    work = tmp_path_factory.mktemp("model_pair")
+    config = shared_runs.write_config(work, roller_decimation=50)
+    common = {"duration": 0.002, "exchange_every": 10}
+    return shared_runs.launch_runs(
+        work, {"dry": {"model": "dry", "speed_rpm": 6000, **common},
+               "lubricated": {"model": "lubricated", "speed_rpm": 12500, "roller_topic": True,
+                              **common}},
+        config_file=config, timeout=300)
