@@ -241,8 +241,10 @@ def test_a_recorder_left_waiting_is_explained(start_process, tmp_path):
     assert master.proc.returncode == EXIT_PEER_TIMEOUT, err
     assert "the recorder's ready status not discovered within 15.0 s" in err, err
     assert f"no publisher on {topic}" in err and "introspection" in err, err
-    assert any(f"no publisher yet on {topic}" in line for line in recorder.stderr_lines), \
-        recorder.stderr_lines[-10:]
-    # the recorder names only what is missing: its other topics have their publishers
-    line = next(ln for ln in recorder.stderr_lines if "no publisher yet on" in ln)
-    assert line.rstrip().endswith(f"no publisher yet on {topic}"), line
+    # the recorder's log says what it waits for, as progress (INFO), not as a warning
+    waits = [ln for ln in recorder.stderr_lines if "waiting for a publisher on " in ln]
+    assert waits, recorder.stderr_lines[-10:]
+    assert all("[INFO]" in ln for ln in waits), waits
+    # and at the end it names only what is missing: its other topics have their publishers
+    named = waits[-1].split("waiting for a publisher on ", 1)[1].split(" (", 1)[0].strip()
+    assert named == topic, waits[-1]
