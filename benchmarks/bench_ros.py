@@ -43,7 +43,7 @@ def ping_rate(n: int) -> tuple[float, list[float]]:
     from shaft_dynamics_node.ros.providers import spin_until
     from tribo_interfaces.srv import ComputeBearingForces
     from tribo_common.ros.status import READY, status_topic, wait_for_state
-    from tribosim.processes import NodeProcess
+    from tribosim.launcher.processes import NodeProcess
 
     server = NodeProcess("ping_server", [sys.executable, str(ROOT / "benchmarks" / "ping_server.py")],
                          Path("/tmp") / f"ping_server_{os.getpid()}.log")
@@ -81,7 +81,7 @@ def lockstep(steps: int, every: int = 1, record: bool = True,
     no per-roller states after step 0 (``roller_decimation`` beyond the run); the
     master's breakdown line goes to ``LAST_LOG``."""
     from tribosim.config import load_config
-    from tribosim.ros_run import run_ros
+    from tribosim.launcher.run import run_ros
 
     cfg = load_config(ROOT / "config" / "paper.yaml")
     sim = cfg.simulation

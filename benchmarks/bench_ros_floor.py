@@ -360,7 +360,7 @@ def delivery_cost(n: int) -> tuple[float, float, float]:
 def _real_bearing_node(tmp: Path) -> subprocess.Popen:
     """The project's ``bearing_service`` node at the preset point, serving ``floor_forces``."""
     from tribosim.config import load_config
-    from tribosim.ros_run import executable, write_run_files
+    from tribosim.launcher.run import executable, write_run_files
 
     _, params = write_run_files(load_config(ROOT / "config" / "paper.yaml"), tmp)
     return subprocess.Popen([executable("bearing_service"), "--ros-args", "--params-file", str(params),

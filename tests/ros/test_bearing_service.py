@@ -16,8 +16,8 @@ from tribo_common.ros.conversions import forces_from_msg, kinematics_to_msg
 from tribo_common.bearing_exchange import BearingKinematicsSample
 from tribo_bearing_node.parameters import BearingParameters
 from tribosim.config import load_config
-from tribosim.processes import executable
-from tribosim.ros_run import write_run_files
+from tribosim.launcher.processes import executable
+from tribosim.launcher.run import write_run_files
 from tribo_common.ros.status import READY, StatusWatch, status_topic
 
 pytestmark = pytest.mark.ros

@@ -25,8 +25,8 @@ from tribo_common.ros.status import RUNNING, status_topic, wait_for_state
 from tribosim.config import Config, load_config
 from tribosim.cosim import CoSimulation
 from tribosim.cosim_result import CoSimResult
-from tribosim.processes import NodeProcess, executable
-from tribosim.ros_run import write_run_files
+from tribosim.launcher.processes import NodeProcess, executable
+from tribosim.launcher.run import write_run_files
 
 pytestmark = pytest.mark.ros
 

@@ -112,7 +112,7 @@ def test_bearing_on_another_host_equals_in_process_run(hosts, start_process, tmp
 def test_side_without_master_times_out_naming_it(tmp_path, monkeypatch):
     """Only the bearing here and no master anywhere: exit 3 after twice the start-up
     time-out, naming the master and the run's namespace; the bearing node is stopped."""
-    from tribosim.ros_run import run_ros
+    from tribosim.launcher.run import run_ros
 
     monkeypatch.chdir(tmp_path)
     cfg = load_config()

@@ -17,7 +17,7 @@ import pytest
 from tribosim.config import Config, load_config
 from tribosim.cosim import CoSimulation
 from tribosim.cosim_result import CoSimResult
-from tribosim.ros_run import run_ros
+from tribosim.launcher.run import run_ros
 
 from .test_cosim_ros import _mcap, _raw_messages, get_message
 

@@ -31,8 +31,8 @@ from tribo_common.bearing_exchange import BearingKinematicsSample
 from tribosim.config import Config, load_config
 from tribosim.cosim import CoSimulation
 from tribosim.cosim_result import CoSimResult
-from tribosim.processes import executable
-from tribosim.ros_run import write_run_files
+from tribosim.launcher.processes import executable
+from tribosim.launcher.run import write_run_files
 
 pytestmark = pytest.mark.ros
 
@@ -221,7 +221,7 @@ def test_a_recorder_left_waiting_is_explained(start_process, tmp_path):
     and the master's start-up time-out names it too, with the likely cause, instead of
     only "the recorder's ready status not discovered"."""
     from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_TIMEOUT
-    from tribosim.ros_run import namespace_args
+    from tribosim.launcher.run import namespace_args
 
     params, ns = _params_and_namespace(tmp_path, "0.0005", "rec_wait")
     ros = ["--ros-args", "--params-file", str(params), *namespace_args(ns)]

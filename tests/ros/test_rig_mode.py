@@ -16,8 +16,8 @@ from tribo_common.bearing_exchange import BearingKinematicsSample
 from tribo_common.ros.status import status_topic
 from tribo_bearing_node.rig import DIAGNOSTICS_TOPIC, ERROR, OK, STATUS_NAME
 from tribosim.config import load_config
-from tribosim.processes import executable
-from tribosim.ros_run import write_run_files
+from tribosim.launcher.processes import executable
+from tribosim.launcher.run import write_run_files
 
 pytestmark = pytest.mark.ros
 N_REQUESTS = 60

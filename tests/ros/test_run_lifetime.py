@@ -281,8 +281,8 @@ def _run_beside_a_stray(tmp_path, start_process, monkeypatch, node: str, ns: str
     (named ``stray_<node>``) up first and the run's own ``node`` held 3 s in start-up
     (a sitecustomize hook); returns the run's RosRunResult."""
     from tribo_common.ros.status import status_topic
-    from tribosim.processes import executable
-    from tribosim.ros_run import namespace_args, run_ros, write_run_files
+    from tribosim.launcher.processes import executable
+    from tribosim.launcher.run import namespace_args, run_ros, write_run_files
 
     cfg = load_config()
     cfg = Config({**cfg.raw, "simulation": {**cfg.raw["simulation"], "duration": 0.0005}}, cfg.path)

@@ -1,4 +1,4 @@
-"""The launcher's work beside a ROS run (``tribosim.ros_run.run_ros``), with stand-in
+"""The launcher's work beside a ROS run (``tribosim.launcher.run.run_ros``), with stand-in
 node processes (nothing is started):
 
 - ``while_running`` runs once the master has taken step 0, and is finished before the
@@ -16,9 +16,9 @@ import time
 
 import pytest
 
-from tribosim import ros_run
+from tribosim.launcher import run as ros_run
 from tribosim.config import load_config
-from tribosim.nodes import NODES
+from tribosim.launcher.nodes import NODES
 
 MASTER = NODES["master"].node_name
 

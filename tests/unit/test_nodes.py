@@ -19,9 +19,9 @@ from pathlib import Path
 
 import pytest
 
-from tribosim import ros_run
+from tribosim.launcher import run as ros_run
 from tribosim.config import load_config
-from tribosim.nodes import NODES, ROLES, RunSettings, parameter_args, parse_nodes
+from tribosim.launcher.nodes import NODES, ROLES, RunSettings, parameter_args, parse_nodes
 
 LAUNCH_FILE = Path(__file__).parents[2] / "src" / "tribosim" / "launch" / "cosim.launch.py"
 TRIBOSIM = str(Path(sys.executable).parent / "tribosim")
@@ -210,10 +210,10 @@ def test_launch_file_recorder_without_config_gets_no_config_option(monkeypatch):
 
 
 def test_the_run_dds_profile_sets_heartbeats_and_announcements_50_ms_apart():
-    """The profile the launcher gives its nodes (tribosim.nodes.dds_environment)."""
+    """The profile the launcher gives its nodes (tribosim.launcher.nodes.dds_environment)."""
     import xml.etree.ElementTree as ET
 
-    from tribosim.nodes import dds_environment, dds_profiles_file
+    from tribosim.launcher.nodes import dds_environment, dds_profiles_file
 
     path = dds_profiles_file()
     assert path.is_file()
@@ -237,7 +237,7 @@ def test_the_step0_mark_is_the_first_of_the_watch_and_the_masters_line():
     """The launcher's step-0 mark (start-up figure, phase of a failure): the status
     watch's time when it saw "running" first, else the local master's STEP0 line (a
     short-lived master can be missed by discovery); other lines and nodes leave it."""
-    from tribosim.ros_run import note_step0_line
+    from tribosim.launcher.run import note_step0_line
 
     watched = [50.0]                       # set by the watch
     note_step0_line("shaft_dynamics", "STEP0", watched, now=lambda: 53.5)

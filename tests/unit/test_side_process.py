@@ -1,7 +1,7 @@
 """The side process that writes a run's CSVs beside its figure (forked,
 ``tribosim.commands.run._write_results``) and the side thread that writes a ROS run's
-result files beside the nodes' tear-down (``tribosim.ros_run.run_ros``'s
-``after_master``): ``tribosim.side_process``."""
+result files beside the nodes' tear-down (``tribosim.launcher.run.run_ros``'s
+``after_master``): ``tribosim.launcher.side_process``."""
 from __future__ import annotations
 
 import errno
@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tribosim.side_process import SideProcess
+from tribosim.launcher.side_process import SideProcess
 
 
 def test_runs_in_another_process_with_this_ones_memory(tmp_path):

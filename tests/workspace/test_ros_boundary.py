@@ -26,7 +26,8 @@ ROS_MODULES = frozenset({
 })
 
 #: Folders (relative to src/) whose modules are the ROS side by design.
-ROS_SIDE = ("*/*/ros/**/*.py", "*/launch/*.py", "tribosim/tribosim/bag/**/*.py")
+ROS_SIDE = ("*/*/ros/**/*.py", "*/*/*/ros/**/*.py", "*/launch/*.py",
+            "tribosim/tribosim/bag/**/*.py")
 
 
 def ros_imports(path: Path) -> list[str]:

@@ -5,7 +5,7 @@
 ``params_file`` is a ``ros__parameters`` document of the shared configuration, as
 ``tribosim run --transport ros`` writes into ``out/<run>/params.yaml`` (or
 ``tribosim params --out FILE``). The nodes, their packages, executables and own
-parameters come from the run's node table, :data:`tribosim.nodes.NODES`, the one
+parameters come from the run's node table, :data:`tribosim.launcher.nodes.NODES`, the one
 ``tribosim run --transport ros`` starts from. Recording: ``bag:=bags/RUN
 config:=out/RUN/config.yaml`` adds the recorder (the master then waits for it);
 ``nodes:=bearing`` (comma-separated roles) starts only some nodes, the others running
@@ -18,9 +18,9 @@ from launch.event_handlers import OnProcessExit
 from launch.events import Shutdown
 from launch_ros.actions import Node
 
-from tribosim.nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
+from tribosim.launcher.nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
                             parse_nodes)
-from tribosim.ros_run import ABSOLUTE_NAMES
+from tribosim.launcher.run import ABSOLUTE_NAMES
 
 ARGUMENTS = (
     ("params_file", None, "ros__parameters YAML of the run"),

@@ -82,7 +82,7 @@ EXIT_INTERNAL = 1       # an exception of the master itself
 #: can take seconds, so the check at start-up alone can miss it); and once at the end.
 FOREIGN_CHECK_STEPS = 2000
 
-#: ROS node name of the run's recorder (tribosim.nodes); its latched status is
+#: ROS node name of the run's recorder (tribosim.launcher.nodes); its latched status is
 #: ``recorder/status`` in the run's namespace, the launcher's ``/recorder/status`` remapped.
 RECORDER_NODE = "recorder"
 #: The start-up condition of the recorder's readiness (waited for last).
@@ -135,7 +135,7 @@ class ShaftDynamicsMaster(Node):
         self.timeout = float(self._param("timeout", 2.0))
         # s; covers the peers' first-run numba compilation (25-80 s measured on a cold
         # cache, 2 loaded cores); a peer that dies is reported at once by the launcher,
-        # so this only bounds a peer that hangs (same default as tribosim.ros_run)
+        # so this only bounds a peer that hangs (same default as tribosim.launcher.run)
         self.startup_timeout = float(self._param("startup_timeout", 300.0))
         self.wait_for_recorder = bool(self._param("wait_for_recorder", False))
         self.result_file = str(self._param("result_file", ""))

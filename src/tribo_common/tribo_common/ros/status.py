@@ -14,12 +14,12 @@ that joins later still gets the current state). States:
 - ``"stopping"`` -- the node is shutting down;
 - ``"closed"`` -- the recorder has closed its bag.
 
-The launcher (``tribosim.ros_run``), the master, the benchmarks and the tests wait on
+The launcher (``tribosim.launcher.run``), the master, the benchmarks and the tests wait on
 these topics (:class:`StatusWatch`, :func:`wait_for_state`); the human-readable stdout
 lines (``READY``, ``STEP0``) stay for people reading logs; the one process that reads
 one is the launcher, which also takes a master's ``STEP0`` on its host as the step-0 mark
-when its watch has not seen ``running`` (``tribosim.ros_run.note_step0_line``), and starts
-the result files at the master's ``RESULTS`` line (``tribosim.ros_run.RESULTS_LINE``).
+when its watch has not seen ``running`` (``tribosim.launcher.run.note_step0_line``), and starts
+the result files at the master's ``RESULTS`` line (``tribosim.launcher.run.RESULTS_LINE``).
 """
 from __future__ import annotations
 

@@ -9,7 +9,7 @@ CoSimulation` (fused numba loop by default, ``--path provider`` for the per-step
 provider protocol the ROS transport uses) and writes into ``<out>/<run name>/``:
 ``timeseries.csv`` (+ ``timeseries_rollers.csv``), ``result.npz``, ``result.png``
 and ``summary.json``; it prints the steady-state summary (last half of the run).
-``--transport ros`` starts the ROS 2 nodes (``tribosim.ros_run``).
+``--transport ros`` starts the ROS 2 nodes (``tribosim.launcher.run``).
 """
 from __future__ import annotations
 
@@ -73,8 +73,8 @@ def check_options(args: argparse.Namespace) -> None:
             raise ValueError(f"--{name.replace('_', '-')} = {value!r}: expected a finite "
                              f"value > 0 s")
     if getattr(args, "transport", "embedded") == "ros":
-        from tribosim.nodes import parse_nodes
-        from tribosim.ros_run import check_namespace
+        from tribosim.launcher.nodes import parse_nodes
+        from tribosim.launcher.run import check_namespace
 
         parse_nodes(getattr(args, "nodes", None), not getattr(args, "no_record", False))
         if getattr(args, "namespace", None) is not None:
@@ -140,7 +140,7 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
     import sys
 
     try:
-        from tribosim.ros_run import run_ros
+        from tribosim.launcher.run import run_ros
     except ImportError as exc:
         print(f"tribosim run: error: --transport ros is not available ({exc}); "
               f"use --transport embedded", file=sys.stderr)
@@ -150,7 +150,7 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
         return int(run_ros(args) or 0)
     print(f"ROS co-simulation: exchange with the bearing every {cfg.simulation.exchange_every} "
           f"steps (simulation.exchange_every / --exchange-every)", flush=True)
-    from tribosim.nodes import parse_nodes
+    from tribosim.launcher.nodes import parse_nodes
 
     record = not args.no_record
     written: list = []      # the run's CoSimResult, once its files are written
@@ -225,7 +225,7 @@ def prepare_result_files() -> None:
 
 def _check_out_dir(run_dir: Path) -> None:
     """Fail before the run when its folder cannot be written (names the path)."""
-    from tribosim.ros_run import check_output_dirs
+    from tribosim.launcher.run import check_output_dirs
 
     check_output_dirs(run_dir, None)
 
@@ -249,7 +249,7 @@ def _write_results(res, run_dir: Path, steady_fraction: float, npz: bool = True)
     On an OSError (disk full, permission) the files this call created are removed --
     a partial CSV is worse than none -- and the error propagates (the CLI names the path).
     """
-    from tribosim.side_process import SideProcess, join_quietly
+    from tribosim.launcher.side_process import SideProcess, join_quietly
 
     run_dir.mkdir(parents=True, exist_ok=True)
     before = {f: (run_dir / f).exists() for f in RESULT_FILES}

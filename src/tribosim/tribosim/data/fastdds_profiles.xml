@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Fast DDS profile of a tribosim run: tribosim.nodes.dds_environment sets
+  Fast DDS profile of a tribosim run: tribosim.launcher.nodes.dds_environment sets
   FASTRTPS_DEFAULT_PROFILES_FILE to this file for the launcher and every node it
   starts, unless the user set a profiles file of their own. ROS QoS (reliability,
   durability, depth) still come from the nodes; docs/design/ros_protocol.md 14.3.

@@ -82,7 +82,7 @@ DEFAULT_TOPICS: list[tuple[str, str]] = [
 #: (the per-roller states are in the service's response events anyway;
 #: docs/design/ros_protocol.md 14.13): the launcher then adds it (``--optional-topic``).
 ROLLER_STATES_TOPIC: tuple[str, str] = ("/roller_states", "tribo_interfaces/msg/RollerStatesStamped")
-#: ROS node name of the recorder (as in :data:`tribosim.nodes.NODES`).
+#: ROS node name of the recorder (as in :data:`tribosim.launcher.nodes.NODES`).
 NODE_NAME = "recorder"
 #: Its latched ``~/status`` in the root namespace (``status_topic("", NODE_NAME)``).
 STATUS_TOPIC = f"/{NODE_NAME}/status"

@@ -14,7 +14,7 @@ is the per-step Python path, about 4x slower (16-18k vs 63-76k steps/s measured 
 12,500 rpm): hence the chunk loop here. The
 steps are the same as ``CoSimulation.run``'s: tested bit for bit.)
 
-ROS transport (:func:`run_point_ros`): one ``tribosim.ros_run.run_ros`` per point
+ROS transport (:func:`run_point_ros`): one ``tribosim.launcher.run.run_ros`` per point
 for the whole time cap (the ROS master runs a fixed number of steps), its history
 read back and cut into the same chunks, and the same criterion applied after the
 fact; the window is the last chunk.
@@ -378,7 +378,7 @@ def run_point_ros(config: Config | dict[str, Any], point: SweepPoint,
     """
     from tribo_bearing_node.bearing import BearingModel
 
-    from .. import ros_run
+    from ..launcher import run as ros_run
 
     t0 = _time.perf_counter()
     settings = settings or PointSettings()

@@ -2,7 +2,7 @@
 ``master``): follow the remote master over ROS until it states the run's outcome
 (:class:`RemoteMasterFollower`).
 
-ROS side of :mod:`tribosim.ros_run` (which imports this lazily), so that the launcher
+ROS side of :mod:`tribosim.launcher.run` (which imports this lazily), so that the launcher
 module itself stays free of ROS imports (tests/workspace/test_ros_boundary.py).
 """
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The nodes of a ROS co-simulation run: one table, read by every way of starting them.
 
-``tribosim run --transport ros`` (:mod:`tribosim.ros_run`) and the launch file
+``tribosim run --transport ros`` (:mod:`tribosim.launcher.run`) and the launch file
 (``launch/cosim.launch.py``) both build their processes from :data:`NODES`, so the
 topology (which nodes, which package and console script, which parameters) is written
 once. A node is named by its *role* on the command line (``--nodes
@@ -215,7 +215,7 @@ def dds_profiles_file():
     ``docs/design/ros_protocol.md`` 14.3)."""
     from pathlib import Path
 
-    return Path(__file__).resolve().parent / "data" / "fastdds_profiles.xml"
+    return Path(__file__).resolve().parents[1] / "data" / "fastdds_profiles.xml"
 
 
 def dds_environment(environ: Optional[dict] = None) -> dict[str, str]:

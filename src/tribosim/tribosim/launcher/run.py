@@ -37,8 +37,8 @@ import yaml
 from tribo_common.kernel_start import STATE_PREFIX
 from tribo_common.ros import READY_LINE, RESULTS_LINE, STEP0_LINE
 
-from .config import RPM, Config
-from .kernels import ensure_kernels
+from ..config import RPM, Config
+from ..kernels import ensure_kernels
 from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_servers,
                     parameter_args, parse_nodes, run_roles)
 from .processes import EXIT_NODE_EXITED, NodeProcess, executable, exit_text
@@ -176,7 +176,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     the caller removes what ``after_master`` wrote).
 
     ``nodes``: the roles to start here (default all of the run, see
-    :mod:`tribosim.nodes`); the others are expected from elsewhere (another host, same
+    :mod:`tribosim.launcher.nodes`); the others are expected from elsewhere (another host, same
     ROS_DOMAIN_ID, discovery range SUBNET), in the run's ``namespace``. Without the
     master here, the run ends when the remote master states the run's outcome.
 
@@ -214,7 +214,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
     first_step = [None]
     procs: list[NodeProcess] = []
 
-    # the run's Fast DDS profile (tribosim.nodes) for this process's own participants
+    # the run's Fast DDS profile (tribosim.launcher.nodes) for this process's own participants
     # (the status watch) and, inherited, the nodes, unless the user chose a profiles file
     os.environ.update(dds_environment())
 
