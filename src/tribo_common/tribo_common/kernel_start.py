@@ -17,6 +17,7 @@ A kernel that does not compile (a typing error after an edit) raises
 """
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import sys
 import time
@@ -37,6 +38,21 @@ STATE_PREFIX = "STATE "
 
 class KernelCompileError(RuntimeError):
     """A numba kernel did not compile; the message names the kernel and the line."""
+
+
+@contextlib.contextmanager
+def compile_errors(prefix: str = ""):
+    """Within the block, a numba compile failure becomes :class:`KernelCompileError`:
+    ``prefix`` and one line naming the kernel and its source line
+    (:func:`.numba_cache.compile_error_text`); other exceptions pass unchanged."""
+    try:
+        yield
+    except Exception as exc:
+        from numba.core.errors import NumbaError
+
+        if isinstance(exc, NumbaError):
+            raise KernelCompileError(prefix + compile_error_text(exc)) from None
+        raise
 
 
 def package_dirs(names=KERNEL_PACKAGES) -> list[Path]:
@@ -78,16 +94,9 @@ def start_kernels(who: str, compile_fn: Callable[[], None], out: TextIO | None =
         say("compiling", "numba kernels (only on a new machine or after a source change; "
             "cached for later starts)", out)
     t0 = time.monotonic()
-    try:
-        with compile_lock(on_wait=lambda: say(
-                "waiting", "for the compile lock (another process is compiling)", out)):
-            compile_fn()
-    except Exception as exc:
-        from numba.core.errors import NumbaError
-
-        if isinstance(exc, NumbaError):
-            raise KernelCompileError(f"{who}: {compile_error_text(exc)}") from None
-        raise
+    with compile_errors(f"{who}: "), compile_lock(on_wait=lambda: say(
+            "waiting", "for the compile lock (another process is compiling)", out)):
+        compile_fn()
     took = time.monotonic() - t0
     say("loaded", f"numba kernels in {took:.1f} s", out)
     return took

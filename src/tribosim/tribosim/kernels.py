@@ -25,11 +25,10 @@ import sys
 import time
 from typing import Any, Callable, TextIO
 
-from tribo_common.kernel_start import KernelCompileError, run_fingerprint
+from tribo_common.kernel_start import compile_errors, run_fingerprint
+from tribo_common.numba_cache import compile_lock, ensure_writable_cache, is_compiled, mark_compiled
 
 from .config import Config, as_config
-from tribo_common.numba_cache import (compile_error_text, compile_lock, ensure_writable_cache,
-                                      is_compiled, mark_compiled)
 
 #: The kernel sets and what each compiles.
 KERNEL_SETS = ("run", "embedded")
@@ -107,14 +106,8 @@ def ensure_kernels(config: Any = None, kernel_sets=("run",), out: TextIO | None 
         for i, (what, fn) in enumerate(work, 1):
             t0 = time.monotonic()
             say(f"  [{i}/{len(work)}] {what} ...")
-            try:
+            with compile_errors():
                 fn(cfg)
-            except Exception as exc:
-                from numba.core.errors import NumbaError
-
-                if isinstance(exc, NumbaError):
-                    raise KernelCompileError(compile_error_text(exc)) from None
-                raise
             say(f"  [{i}/{len(work)}] done in {time.monotonic() - t0:.1f} s")
         for k in todo:
             mark_compiled(k, fp)
