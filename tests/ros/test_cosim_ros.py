@@ -16,10 +16,10 @@ import collections
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 import yaml
 from mcap.reader import make_reader
+from shared_runs import assert_equal_columns
 
 from tribo_common.ros.status import RUNNING, status_topic, wait_for_state
 from tribosim.config import Config, load_config
@@ -59,18 +59,7 @@ def test_ros_run_equals_in_process_run(ros_run):
     cfg, run_dir, _ = ros_run
     ros = CoSimResult.from_npz(run_dir / "result.npz").columns()
     local = CoSimulation(cfg).run(cfg.simulation.duration, path="provider").columns()
-    assert set(ros) == set(local)
-    for name, ref in local.items():
-        ref, got = np.asarray(ref), np.asarray(ros[name])
-        assert got.shape == ref.shape, name
-        if np.issubdtype(ref.dtype, np.floating):
-            scale = np.maximum(np.abs(ref), np.finfo(float).tiny)
-            finite = np.isfinite(ref)
-            assert np.array_equal(np.isfinite(got), finite), name
-            rel = np.abs(got[finite] - ref[finite]) / scale[finite]
-            assert rel.max(initial=0.0) <= 1e-9, f"{name}: relative difference {rel.max()}"
-        else:
-            assert np.array_equal(got, ref), name
+    assert_equal_columns(ros, local)
 
 
 def get_message(type_name: str):

@@ -81,9 +81,6 @@ def _in_process(model: str, duration: float, speed_rpm: float | None = None,
     return CoSimulation(cfg).run(duration, path="provider").columns()
 
 
-_assert_equal_columns = assert_equal_columns
-
-
 def _bag_summary(bag_dir: Path):
     from tribosim.bag import Bag
 
@@ -124,7 +121,7 @@ def test_two_runs_in_one_domain_equal_their_solo_runs(model_pair_runs):
         got = CoSimResult.from_npz(run.run_dir / "result.npz").columns()
         n = run.n_steps
         # the run's --config: the preset with per-roller states every 50 steps
-        _assert_equal_columns(got, _in_process(m, run.cfg.simulation.duration, speed,
+        assert_equal_columns(got, _in_process(m, run.cfg.simulation.duration, speed,
                                                config=load_config(run.work / "config.yaml")))
         s = _bag_summary(run.bag_dir)
         # n steps at the communication step K: n / K exchanges + the initial state, one
