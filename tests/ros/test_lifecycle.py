@@ -177,6 +177,20 @@ def test_active_serves_what_the_model_computes(managed):
     np.testing.assert_array_equal(got.damping, ref.damping)
 
 
+def test_configured_it_states_its_roller_set_as_the_master_reads_it(managed):
+    """The ``roller_set`` parameter, read the way the ROS master reads it (its contact
+    rule's geometry: the master builds no bearing model), is the model's roller set."""
+    from shaft_dynamics_node.ros.providers import served_roller_set
+
+    m = managed
+    _set_period(m, 1e-3)
+    _goto(m, "active")
+    got = served_roller_set(m.node, m.node.executor_for_test, TARGET, 30.0)
+    assert got is not None
+    np.testing.assert_array_equal(got, m.model.roller_set)     # float64 end to end
+    assert int(got[0]) == m.model.roller_count
+
+
 def test_deactivate_cleanup_and_shutdown(managed):
     m = managed
     _set_period(m, 1e-3)
@@ -187,6 +201,9 @@ def test_deactivate_cleanup_and_shutdown(managed):
     m.client.require("cleanup")
     assert m.client.state() == "unconfigured"
     assert _spin_until(m, lambda: not _offered(m), 10.0), "the service outlived cleanup"
+    from shaft_dynamics_node.ros.providers import served_roller_set
+
+    assert served_roller_set(m.node, m.node.executor_for_test, TARGET, 30.0) is None  # no model
     m.client.require("shutdown")
     assert _status_becomes(m, "finalized"), m.statuses
     assert m.proc.proc.wait(timeout=30) == 0        # finalized: the process ends

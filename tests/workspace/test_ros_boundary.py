@@ -77,13 +77,10 @@ def test_physics_module_imports_no_ros(path):
 
 
 #: The imports of another node package that a node package still has: the ROS shaft
-#: master's local models (``ros/shaft_dynamics.local_driver``: the bearing model of its
-#: static solve and contact rule, the excitation between exchanges; docs/architecture.md,
-#: "Package boundaries"). Anything else fails.
+#: master's excitation model of the steps between exchanges (``ros/shaft_dynamics.
+#: local_driver``; docs/architecture.md, "Package boundaries"). Anything else fails.
 MASTER = "shaft_dynamics_node/shaft_dynamics_node/ros/shaft_dynamics.py"
-CROSS_PACKAGE_ALLOWED = {(MASTER, "excitation_node.excitation_model"),
-                         (MASTER, "tribo_bearing_node.bearing"),
-                         (MASTER, "tribo_bearing_node.parameters")}
+CROSS_PACKAGE_ALLOWED = {(MASTER, "excitation_node.excitation_model")}
 
 
 def cross_package_imports(package: str) -> set[tuple[str, str]]:

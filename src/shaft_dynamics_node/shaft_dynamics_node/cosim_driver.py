@@ -45,6 +45,7 @@ from tqdm import tqdm
 
 from tribo_common.bearing_exchange import (BearingForceProvider, BearingForcesSample, RollerTable,
                                            result, submit)
+from tribo_common.roller_set import RS_TRIG, RS_Z, roller_set as roller_set_vector
 from tribo_common.simulation import SimulationParameters
 
 from .assembly import ShaftModel
@@ -98,6 +99,10 @@ class CoSimDriver:
         The run's local bearing model (``tribo_bearing_node.bearing.BearingModel``): the
         static solve, the exchange's contact rule (its ``roller_set``) and the
         tracked-roller check (its ``roller_count``).
+    roller_set : ndarray, optional
+        The roller-set vector (``tribo_common.roller_set``, layout ``RS_*``) of the
+        bearing that serves the run, when it is not ``bearing_model``'s (the ROS
+        master reads it from the bearing node: :meth:`use_roller_set`).
     excitation_model : ExcitationProvider, optional
         The configured excitation at ``run.speed`` (``excitation_node.excitation_model.
         Excitation``): the mean load of the static solve and the steps between exchanges.
@@ -109,7 +114,7 @@ class CoSimDriver:
 
     def __init__(self, run: SimulationParameters, shaft: ShaftParameters,
                  integrator: IntegratorParameters | None = None, *,
-                 bearing_model=None, excitation_model=None):
+                 bearing_model=None, excitation_model=None, roller_set=None):
         self.run_params = run
         self.model = run.model
         self.speed = run.speed
@@ -129,11 +134,11 @@ class CoSimDriver:
         if self.integ_params.tracked_bearing >= nb:
             raise ValueError(f"integrator.tracked_bearing = {self.integ_params.tracked_bearing}"
                              f": expected 0..{nb - 1}")
-        if (bearing_model is not None
-                and self.integ_params.tracked_roller >= bearing_model.roller_count):
-            z = bearing_model.roller_count
-            raise ValueError(f"integrator.tracked_roller = {self.integ_params.tracked_roller}: "
-                             f"expected 0..{z - 1} (bearing.roller_count = {z})")
+        self._roller_set = None
+        if roller_set is not None:
+            self.use_roller_set(roller_set)
+        elif bearing_model is not None:
+            self.use_roller_set(bearing_model.roller_set)
         if run.exchange_delay > 0 and self.integ_params.mode == "newton":
             raise ValueError(f"simulation.exchange_delay = {run.exchange_delay}: expected 0 "
                              f"with integrator.mode = 'newton' (a delayed answer cannot be "
@@ -167,6 +172,26 @@ class CoSimDriver:
             raise ValueError("bearing_model: no local bearing model given to the driver "
                              "(needed for the static solve and the exchange's contact rule)")
         return self._local_bearing
+
+    def use_roller_set(self, roller_set) -> None:
+        """Take the served bearing's roller set (``tribo_common.roller_set``): the
+        exchange's contact rule reads it, and ``integrator.tracked_roller`` must name
+        one of its rollers."""
+        rs = np.ascontiguousarray(roller_set, dtype=np.float64)
+        z = int(rs[RS_Z]) if rs.size > RS_TRIG else 0
+        if z < 1 or rs.size != RS_TRIG + 2 * z:
+            raise ValueError(f"roller_set: {rs.size} values with roller count "
+                             f"{rs[RS_Z] if rs.size else 'missing'}: expected "
+                             f"{RS_TRIG} + 2 Z values (tribo_common.roller_set layout)")
+        if self.integ_params.tracked_roller >= z:
+            raise ValueError(f"integrator.tracked_roller = {self.integ_params.tracked_roller}: "
+                             f"expected 0..{z - 1} (bearing.roller_count = {z})")
+        self._roller_set = rs
+
+    @property
+    def roller_set(self) -> np.ndarray | None:
+        """The serving bearing's roller-set vector, or None when unknown."""
+        return self._roller_set
 
     def configured_excitation(self):
         """The configured excitation model at the run's speed (given to the driver)."""
@@ -212,12 +237,17 @@ class CoSimDriver:
     def exchange_state(self, roller_set: np.ndarray | None = None) -> ExchangeState:
         """Exchange bookkeeping of the run (``simulation.exchange_*``); the contact rule
         takes the roller geometry from ``roller_set`` (``tribo_common.roller_set``;
-        default: the local bearing model's, the same configuration the bearing node
-        has)."""
+        default: the serving bearing's, :attr:`roller_set`)."""
         rp = self.run_params
+        if roller_set is None and rp.exchange_contact_rule:
+            roller_set = self.roller_set
+            if roller_set is None:
+                raise ValueError("simulation.exchange_contact_rule = true: the serving "
+                                 "bearing's roller set is unknown (no local bearing model, "
+                                 "and none given: a bearing node states it in its "
+                                 "roller_set parameter)")
         if roller_set is None:
-            roller_set = (self.local_bearing_model().roller_set
-                          if rp.exchange_contact_rule else np.zeros(1))
+            roller_set = np.zeros(1)
         return ExchangeState(rp.exchange_every, self.n_bearings, rp.exchange_tolerance,
                              rp.exchange_contact_rule, roller_set, self.roller_decimation,
                              rp.exchange_delay, rp.exchange_angle_tangent)
@@ -448,8 +478,10 @@ class CoSimDriver:
 
     def warm_up_exchange(self) -> None:
         """Load (or compile) the communication-step kernels with this run's array types,
-        changing nothing (the ROS master calls it before it announces ready)."""
-        xch = self.exchange_state()
+        changing nothing (the ROS master calls it before it announces ready, and before
+        it knows the served bearing's roller set: a one-roller stand-in has its types)."""
+        xch = self.exchange_state(self.roller_set if self.roller_set is not None
+                                  else roller_set_vector(1, 0.0, 0.0, 0.0))
         m, nb = 2 * self.n_bearings, self.n_bearings
         z, F = np.zeros(m), np.zeros(m)
         K, C = np.zeros((nb, 2, 2)), np.zeros((nb, 2, 2))

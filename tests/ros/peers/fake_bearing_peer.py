@@ -6,8 +6,13 @@ introspection in CONTENTS mode (so every request and response appears on
 ``SERVICE/_service_event``), and publishes "ready" on its latched ~/status
 (tribo_common.ros.status, as the product's nodes do) once the service exists.
 
+With ``--clock`` it also subscribes to /clock, as a bearing node that runs on the
+simulation clock does (the master of a run waits for that subscriber): then it can
+serve a whole ``tribosim run`` in place of the project's bearing node. It declares no
+``roller_set`` parameter (it has no rollers' geometry: its roller table is made up).
+
 Usage: python fake_bearing_peer.py SERVICE STIFFNESS DAMPING [--no-introspection]
-       [--ros-args ...]     (k in N/m, c in N s/m)
+       [--clock] [--ros-args ...]     (k in N/m, c in N s/m)
 """
 import sys
 
@@ -15,6 +20,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
+from rosgraph_msgs.msg import Clock
 from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.ros.status import READY, StatusPublisher
@@ -54,6 +60,9 @@ def main():
         srv.configure_introspection(node.get_clock(),
                                     QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE),
                                     ServiceIntrospectionState.CONTENTS)
+    if "--clock" in sys.argv:
+        node.create_subscription(Clock, "/clock", lambda _msg: None,
+                                 QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     node_status = StatusPublisher(node)     # latched ~/status, what the tests wait on

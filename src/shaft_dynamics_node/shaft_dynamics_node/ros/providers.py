@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import time as _time
 
+from rcl_interfaces.srv import GetParameters
+from rclpy.parameter import parameter_value_to_python
 from tribo_interfaces.msg import ExcitationState
 from tribo_interfaces.srv import ComputeBearingForces
 
@@ -54,6 +56,28 @@ def spin_until(executor, done, timeout: float) -> bool:
             return True
         if _time.monotonic() >= deadline:
             return False
+
+
+#: Parameter of the bearing node that states its roller set (``tribo_bearing_node.ros.
+#: bearing_service``, ``tribo_common.roller_set`` layout).
+ROLLER_SET_PARAMETER = "roller_set"
+
+
+def served_roller_set(node, executor, server: str, timeout: float) -> list[float] | None:
+    """The roller set node ``server`` (full name) states in its ``roller_set``
+    parameter, read through its parameter service; None when it declares none, has no
+    parameter service or does not answer within ``timeout`` s (a stand-in, a rig)."""
+    client = node.create_client(GetParameters, f"{server}/get_parameters")
+    try:
+        if not spin_until(executor, client.service_is_ready, timeout):
+            return None
+        future = client.call_async(GetParameters.Request(names=[ROLLER_SET_PARAMETER]))
+        if not (spin_until(executor, future.done, timeout) and future.result()):
+            return None
+        found = future.result().values          # empty: no such parameter
+        return (parameter_value_to_python(found[0]) or None) if found else None
+    finally:
+        node.destroy_client(client)
 
 
 class RosExcitationProvider:

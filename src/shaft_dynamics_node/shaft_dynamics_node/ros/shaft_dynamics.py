@@ -61,30 +61,24 @@ from tribo_common.fast_exit import console_entry
 from tribo_common.ros import RESULTS_LINE, STEP0_LINE
 from tribo_common.kernel_start import say, start_kernels
 
-from .providers import PeerError, PeerTimeout, RosBearingProvider, RosExcitationProvider, spin_until
+from .providers import (ROLLER_SET_PARAMETER, PeerError, PeerTimeout, RosBearingProvider,
+                        RosExcitationProvider, served_roller_set, spin_until)
 
 
 
 def local_driver(raw: dict, model: str | None):
-    """The master's driver with its local models: the bearing model of the exchange's
-    contact rule (its roller geometry) and of the tracked-roller check, and the
-    configured excitation of the steps between exchanges (K > 1). The static initial
-    state is solved with the served bearing (``ShaftDynamicsMaster.run``).
-
-    These are the only imports of another node package by this package (the boundary
-    test lists them; docs/architecture.md, "Package boundaries").
-    """
+    """The master's driver: the shaft, its integrator and, for the steps between
+    exchanges (K > 1), the configured excitation model. It builds no bearing model: the
+    static initial state is solved with the served bearing and the contact rule takes
+    that bearing's roller set (``ShaftDynamicsMaster.run``)."""
     from excitation_node.excitation_model import Excitation
-    from tribo_bearing_node.bearing import BearingModel
-    from tribo_bearing_node.parameters import BearingParameters
 
     from ..cosim_driver import build_driver
     from tribo_common.simulation import SimulationParameters
 
     run = SimulationParameters.from_config(raw, model=model)
-    return build_driver(raw, model,
-                        bearing_model=BearingModel(BearingParameters.from_config(raw), run.model),
-                        excitation_model=Excitation.from_config(raw, speed=run.speed))
+    return build_driver(raw, model, excitation_model=Excitation.from_config(raw, speed=run.speed))
+
 
 class ForeignEndpoint(PeerError):
     """A node outside this run serves or publishes on one of its names."""
@@ -393,6 +387,27 @@ class ShaftDynamicsMaster(Node):
             self.client.service_is_ready,
             lambda name, ns: self._node_serves(name, ns, service))
 
+    def take_roller_set(self, executor, driver) -> None:
+        """Give ``driver`` the served bearing's roller set: the ``roller_set`` parameter
+        of the node that serves the run's service (``bearing_service``'s, set at its
+        configure). A server without it (a stand-in of another law, a rig) leaves it
+        unknown: then the contact rule cannot run (PeerError naming the node), and the
+        tracked roller is not checked."""
+        names = self._server_names(self.service_name, 1)
+        values = (served_roller_set(self, executor, names[0], self.timeout) if names
+                  else None)
+        server = names[0] if names else f"the server of {self.service_name}"
+        if values:
+            try:
+                driver.use_roller_set(values)
+            except ValueError as exc:
+                raise PeerError(f"{server}'s {ROLLER_SET_PARAMETER} parameter: {exc}") from exc
+        elif driver.run_params.exchange_contact_rule:
+            raise PeerError(f"simulation.exchange_contact_rule = true needs the served "
+                            f"bearing's roller set: {server} states no "
+                            f"{ROLLER_SET_PARAMETER} parameter (tribo_common.roller_set "
+                            f"layout); set exchange_contact_rule: false for this bearing")
+
     def publish_clock(self, t: float) -> None:
         from tribo_common.ros.stamps import set_stamp
 
@@ -486,6 +501,7 @@ class ShaftDynamicsMaster(Node):
                 self.roller_pub.publish(self.roller_message(driver, forces.step,
                                                             bearings.last_response))
 
+        self.take_roller_set(executor, driver)
         t0, cpu0 = time.monotonic(), time.process_time()
         # the static initial state with the served bearing's forces and tangents, so the
         # run starts where the serving implementation says

@@ -50,6 +50,15 @@ realtime.fifo_priority, realtime.cpus
     needs.
 autostart : bool
     Configure and activate at start (default true).
+
+Parameter set by the node (at configure; empty when unconfigured)
+-----------------------------------------------------------------
+roller_set : float[]
+    The served bearing's roller-set geometry, :mod:`tribo_common.roller_set` layout
+    (Z, cage ratio 1, theta0 rad, clearance m, then cos/sin of 2 pi j/Z): what the
+    master's contact rule and tracked-roller check read from the bearing that serves
+    the run (it builds no bearing model of its own). Values set from outside are
+    replaced at the next configure.
 bearing.*, solids.*, lubricant.*, film_solver.*
     The sections of the shared configuration (``tribosim run`` generates them;
     see :mod:`tribo_common.ros.params`).
@@ -67,7 +76,9 @@ quiet_start("bearing_service")    # before the imports below: a Ctrl-C now is on
 # ruff: noqa: E402  (the imports follow quiet_start on purpose)
 import time
 
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
 from tribo_interfaces.msg import BearingForces
@@ -84,6 +95,9 @@ from tribo_common.ros.status import (FINALIZED, INACTIVE, READY, UNCONFIGURED,
 from ..validity import MAX_ABS_DISPLACEMENT, MAX_ABS_VELOCITY, check_forces
 
 BEARING_SECTIONS = ("bearing", "solids", "lubricant", "film_solver")
+
+#: Name of the parameter in which the node states its roller set (module docstring).
+ROLLER_SET = "roller_set"
 
 #: QoS of the service event topic: reliable and deep enough that a recorder that
 #: is a few hundred steps behind loses nothing; transient-local because only the
@@ -126,6 +140,10 @@ class BearingService(LifecycleNode):
                               ("max_abs_velocity", MAX_ABS_VELOCITY), ("autostart", True)):
             if not self.has_parameter(name):
                 self.declare_parameter(name, default)
+        if not self.has_parameter(ROLLER_SET):
+            self.declare_parameter(ROLLER_SET, Parameter.Type.DOUBLE_ARRAY, ParameterDescriptor(
+                description="the served roller set, tribo_common.roller_set layout "
+                            "(set by the node at configure)"))
         self.failures = FailureReporter(self)
         self.node_status = StatusPublisher(self)     # latched ~/status (run_node leaves it)
         self.node_status.publish(UNCONFIGURED)
@@ -203,6 +221,7 @@ class BearingService(LifecycleNode):
         self.limits = StateLimits(float(p["max_abs_displacement"]),
                                   float(p["max_abs_velocity"]), max_speed)
         self._warm_up(params)
+        self._state_roller_set(self.model.roller_set.tolist())
         self.rig = RigMonitor(rig_params) if rig_enabled else None
         self.service = self.create_service(ComputeBearingForces, p["service_name"],
                                            self.on_request, qos_profile=SERVICE_QOS)
@@ -280,6 +299,11 @@ class BearingService(LifecycleNode):
             self._realtime = None
         self.model = None
         self.limits = None
+        self._state_roller_set([])
+
+    def _state_roller_set(self, values: list[float]) -> None:
+        """Set the ``roller_set`` parameter (module docstring) to ``values``."""
+        self.set_parameters([Parameter(ROLLER_SET, Parameter.Type.DOUBLE_ARRAY, values)])
 
     def _warm_up(self, params) -> None:
         """Compile (or load from cache) every kernel a request can reach (both models,
