@@ -121,7 +121,7 @@ def linear_bearings(raw):
     from excitation_node.excitation_model import Excitation
     from shaft_dynamics_node.assembly import ShaftModel
     from shaft_dynamics_node.campbell import operating_point
-    from shaft_dynamics_node.cosim_driver import mean_excitation
+    from shaft_dynamics_node.static import mean_excitation
     from tribo_bearing_node.bearing import BearingModel
     from tribo_bearing_node.parameters import BearingParameters
 

@@ -34,7 +34,6 @@ acceleration.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time as _time
 from collections import deque
 from pathlib import Path
@@ -60,28 +59,7 @@ from .integrator import ShaftIntegrator, step_count
 from .step_kernels import W_EQ, W_EV, S_ITER
 from .structural_system import StructuralSystem
 from .parameters import IntegratorParameters, ShaftParameters
-from .static import StaticSolution, static_equilibrium
-
-#: Samples per shaft revolution for the mean excitation.
-MEAN_SAMPLES = 720
-
-
-def mean_excitation(excitation, speed: float, samples: int = MEAN_SAMPLES) -> np.ndarray:
-    """Mean [force_y, force_z, torque_x] over one shaft revolution (N, N, N m).
-
-    Uniform samples over a period average every harmonic of order < ``samples``
-    exactly (the mesh and ripple orders are integers per revolution). Uses
-    ``excitation.evaluate(t)`` when available, else ``sample(0, t)`` per time.
-    """
-    period = 2.0 * math.pi / speed
-    t = np.arange(samples) * (period / samples)
-    if hasattr(excitation, "evaluate"):
-        s = excitation.evaluate(t)
-        return np.array([np.mean(s.force_y), np.mean(s.force_z), np.mean(s.torque_x)])
-    vals = np.array([[e.force_y, e.force_z, e.torque_x]
-                     for e in (excitation.sample(0, float(ti)) for ti in t)])
-    return vals.mean(axis=0)
-
+from .static import StaticSolution, mean_excitation, static_equilibrium
 
 class CoSimDriver:
     """Shaft, integrator and recorder of one run (see the module notes).
@@ -379,20 +357,9 @@ class CoSimDriver:
             else:
                 xch.mark_lockstep(n1, forces)
             if want:
-                xch.roller_row(n1)
-                r = hb.n_roller
-                hb.roller_step[r] = n1
-                qe, ve = integ.work[W_EQ, :m], integ.work[W_EV, :m]
-                hb.roller_kin[r, :, 0] = qe[0::2]
-                hb.roller_kin[r, :, 1] = qe[1::2]
-                hb.roller_kin[r, :, 2] = ve[0::2]
-                hb.roller_kin[r, :, 3] = ve[1::2]
-                hb.roller_kin[r, :, 4] = last.shaft_angle
+                r = self._reserve_roller_row(n1, qe, ve, last.shaft_angle)
                 if forces.rollers:
                     hb.roller[r] = RollerTable.from_samples(forces.rollers).roller(tb, tr)
-                else:
-                    hb.roller[r] = np.nan
-                hb.n_roller = r + 1
             self._after_step(n1, t, exc, forces, fexc, after_step, bar)
             forced = lockstep
             if exchange and not lockstep and integ.step_index < self.n_steps:

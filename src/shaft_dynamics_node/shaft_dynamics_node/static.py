@@ -10,10 +10,13 @@ is evaluated exactly and the test is on R. A backtracking line search on max |R|
 keeps the iteration safe through contact changes.
 
 Used for the initial state of the co-simulation and for the operating point of the
-modal analysis / Campbell diagram (the bearing tangents at static equilibrium).
+modal analysis / Campbell diagram (the bearing tangents at static equilibrium). Its
+load is the weight and the mean excitation over one shaft revolution
+(:func:`mean_excitation`).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +29,26 @@ from .structural_system import StructuralSystem
 
 #: Regularising stiffness for a bearing whose tangent is below it, N/m.
 FLOOR_STIFFNESS = 1.0e7
+
+#: Samples per shaft revolution for the mean excitation.
+MEAN_SAMPLES = 720
+
+
+def mean_excitation(excitation, speed: float, samples: int = MEAN_SAMPLES) -> np.ndarray:
+    """Mean [force_y, force_z, torque_x] over one shaft revolution (N, N, N m).
+
+    Uniform samples over a period average every harmonic of order < ``samples``
+    exactly (the mesh and ripple orders are integers per revolution). Uses
+    ``excitation.evaluate(t)`` when available, else ``sample(0, t)`` per time.
+    """
+    period = 2.0 * math.pi / speed
+    t = np.arange(samples) * (period / samples)
+    if hasattr(excitation, "evaluate"):
+        s = excitation.evaluate(t)
+        return np.array([np.mean(s.force_y), np.mean(s.force_z), np.mean(s.torque_x)])
+    vals = np.array([[e.force_y, e.force_z, e.torque_x]
+                     for e in (excitation.sample(0, float(ti)) for ti in t)])
+    return vals.mean(axis=0)
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ import numpy as np
 
 from shaft_dynamics_node import campbell as _campbell
 from shaft_dynamics_node.assembly import ShaftModel
-from shaft_dynamics_node.cosim_driver import mean_excitation
+from shaft_dynamics_node.static import mean_excitation
 from shaft_dynamics_node.modal import ModalResult
 from shaft_dynamics_node.parameters import ShaftParameters
 
