@@ -149,7 +149,7 @@ def test_a_looped_bag_is_not_compared_across_its_jump_back():
 
 
 def test_a_bags_exchanges_become_the_trajectory():
-    from tribosim.bag.reader import Bag, service_exchanges
+    from tribosim.bag import Bag, service_exchanges
     from tribosim.bag.verify import find_event_topic
 
     traj = trajectory_from_bag(NESTED_BAG)

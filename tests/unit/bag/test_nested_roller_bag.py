@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from tribosim.bag.flatten import flatten
-from tribosim.bag.reader import Bag, service_exchanges
+from tribosim.bag import Bag, service_exchanges
 from tribosim.bag.replay import check_recorded_layout
 from tribosim.bag.verify import added_fields, compare_responses
 

@@ -18,7 +18,8 @@ from typing import Any, Iterable
 import numpy as np
 
 from .flatten import DISPLAY_UNITS, flatten, header, matches
-from .reader import Bag, service_exchanges, sim_time_of
+from .reader import Bag, sim_time_of
+from .service_events import service_exchanges
 
 LOG_TIME, SIM_TIME = "log_time", "sim_time"
 

@@ -24,7 +24,7 @@ file, :func:`exchanges_of_the_run`). The verdict:
 
 - FAIL: a field exceeds at some step, or nothing was compared in a complete bag;
 - INCOMPLETE: nothing exceeds, but the bag cannot be read to its end (cut short,
-  corrupt, not closed by its recorder: :attr:`tribosim.bag.reader.BagSummary.damage`,
+  corrupt, not closed by its recorder: :attr:`tribosim.bag.summary.BagSummary.damage`,
   with the byte offset), or fewer exchanges were compared than the run made (e.g. a
   request without a recorded response); never a pass;
 - PASS: every exchange the run made (the first ``max_requests`` of them, when given)
@@ -48,7 +48,8 @@ from typing import Any, Iterable
 
 from .flatten import (TABLE_FIELDS, field_group, field_names, flatten, is_message, matches,
                       type_key)
-from .reader import Bag, service_calls
+from .reader import Bag
+from .service_events import service_calls
 
 EVENT_SUFFIX = "/_service_event"
 

@@ -35,6 +35,9 @@ from . import schema as schema_mod
 
 #: File name of the rosbag2 metadata.
 METADATA_FILE = "metadata.yaml"
+#: Name of the metadata record (and ``custom_data`` key) in which the recorder states
+#: how the run ended (``tribosim.bag.summary.BagSummary.outcome`` reads it).
+OUTCOME_METADATA = "tribosim.outcome"
 #: rosbag2 metadata version written (Jazzy).
 METADATA_VERSION = 9
 #: Profile, schema and message encodings of ROS 2 MCAP files.

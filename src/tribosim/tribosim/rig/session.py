@@ -181,7 +181,7 @@ def trajectory_from_bag(path) -> Trajectory:
     Raises ValueError when the bag holds no exchange with contents, or an exchange
     whose answer was not OK (a rig would not replay a failed run).
     """
-    from tribosim.bag.reader import Bag, service_exchanges
+    from tribosim.bag import Bag, service_exchanges
     from tribosim.bag.verify import find_event_topic
 
     bag = Bag(path)

@@ -70,6 +70,7 @@ from typing import Sequence
 from tribo_common.fast_exit import console_entry
 from tribo_common.kernel_start import STATE_PREFIX
 from tribo_common.ros import READY_LINE
+from tribosim.bag.writer import OUTCOME_METADATA
 
 #: (topic, type) recorded by default, and waited for: every topic of a ROS run.
 DEFAULT_TOPICS: list[tuple[str, str]] = [
@@ -89,8 +90,6 @@ STATUS_TOPIC = f"/{NODE_NAME}/status"
 STOP_TOPIC = "/recorder/stop"
 #: The master's statement of how the run ended (latched std_msgs/String).
 OUTCOME_TOPIC = "/run_outcome"
-#: Name of the metadata record (and ``custom_data`` key) holding the run's outcome.
-OUTCOME_METADATA = "tribosim.outcome"
 #: Name of the configuration attachment and of the run metadata record in the bag.
 CONFIG_ATTACHMENT = "config.yaml"
 RUN_METADATA = "tribosim.run"
