@@ -197,18 +197,34 @@ def test_an_accepted_cap_is_kept():
 
 
 @pytest.mark.parametrize("model", ["dry", "lubricated"])
+@pytest.mark.parametrize("delay", [0, 1, 2])
 @pytest.mark.parametrize("beyond, warned", [(0, False), (1, True)])
-def test_a_run_beyond_the_accuracy_studys_k_is_noted(capsys, model, beyond, warned):
-    """At the model's largest K within 1 % (exchange_every: auto's, the one the study
-    measured) no note; one more, a note naming that K."""
+def test_a_run_beyond_the_accuracy_studys_k_is_noted(capsys, model, delay, beyond, warned):
+    """At the model's largest K within 1 % at the run's delay (exchange_every: auto's,
+    the one the study measured) no note; one more, a note naming that K."""
     from tribo_common.simulation import AUTO_EXCHANGE_EVERY
 
     from tribosim.commands.run import _warn_dry_exchange
 
-    every = AUTO_EXCHANGE_EVERY[model] + beyond
-    cfg = load_config().with_overrides(model=model, exchange_every=every)
+    largest = AUTO_EXCHANGE_EVERY[model][delay]
+    cfg = load_config().with_overrides(model=model, exchange_every=largest + beyond,
+                                       exchange_delay=delay)
     _warn_dry_exchange(cfg)
     out = capsys.readouterr().out
     assert bool(out) == warned
     if warned:
-        assert f"stays within 1 % up to K = {AUTO_EXCHANGE_EVERY[model]}" in out
+        assert f"stays within 1 % up to K = {largest}" in out
+
+
+def test_auto_takes_the_studys_k_of_the_model_and_the_delay():
+    """exchange_every: auto resolves with the configuration's delay (the study's table in
+    benchmarks/RESULTS.md: lubricated K = 10 is 1.8 % off at d = 1, K = 5 0.19 %), and a
+    model or delay override re-resolves it."""
+    cfg = load_config()
+    assert cfg.raw["simulation"]["exchange_every"] == "auto"
+    sim = cfg.simulation
+    assert (sim.model, sim.exchange_delay, sim.exchange_every) == ("lubricated", 0, 10)
+    assert cfg.with_overrides(exchange_delay=1).simulation.exchange_every == 5
+    assert cfg.with_overrides(model="dry").simulation.exchange_every == 2
+    assert cfg.with_overrides(model="dry", exchange_delay=2).simulation.exchange_every == 1
+    assert cfg.with_overrides(exchange_delay=5).simulation.exchange_every == 1   # unstudied

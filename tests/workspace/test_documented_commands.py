@@ -50,9 +50,9 @@ def test_a_documented_command_is_accepted(where, argv):
     from tribosim.commands.options import config_with_overrides
     from tribosim.commands.run import check_options
 
-    from tribo_common.simulation import AUTO_EXCHANGE_EVERY
+    from tribo_common.simulation import auto_exchange_every
 
     check_options(args)
     sim = config_with_overrides(args).simulation
-    assert sim.exchange_every <= AUTO_EXCHANGE_EVERY[sim.model], \
+    assert sim.exchange_every <= auto_exchange_every(sim.model, sim.exchange_delay), \
         f"{where}: the {sim.model} model at K = {sim.exchange_every}"

@@ -23,11 +23,30 @@ from .validation import format_validation_error, section
 MAX_EXCHANGE_DELAY = 8
 
 
-#: The communication step K that ``exchange_every: auto`` gives each model: the largest
-#: K of the accuracy study whose sweep envelopes stay within 1 % of the lockstep's at
-#: 1,000 rpm, the lubricated resonance and 21,000 rpm (benchmarks/RESULTS.md,
-#: "Communication step accuracy"; docs/design/communication_step.md 16.9).
-AUTO_EXCHANGE_EVERY = {"lubricated": 10, "dry": 2}
+#: The communication step K that ``exchange_every: auto`` gives each model, by exchange
+#: delay d = 0, 1, 2 (the index): the largest K of the accuracy study (K = 1, 2, 5, 10)
+#: whose sweep envelopes stay within 1 % of the lockstep's at 1,000 rpm, the lubricated
+#: resonance and 21,000 rpm (benchmarks/RESULTS.md, "Communication step accuracy";
+#: docs/design/communication_step.md 16.9). Lubricated: 0.17 % at K = 10, d = 0, but
+#: 1.8 % at K = 10, d = 1 (0.19 % at K = 5); dry: 0.69 / 0.62 % at K = 2, d = 0 / 1, and
+#: 1.5 % at K = 2, d = 2 (0.11 % at K = 1).
+AUTO_EXCHANGE_EVERY = {"lubricated": (10, 5, 5), "dry": (2, 2, 1)}
+
+
+def auto_exchange_every(model: str, delay: int = 0) -> int:
+    """K of ``exchange_every: auto`` for ``model`` at exchange delay ``delay``
+    (:data:`AUTO_EXCHANGE_EVERY`); 1 (exchange every step) for a delay the study did not
+    cover (d > 2: the answer's extrapolation then spans the most steps).
+
+    >>> auto_exchange_every("lubricated"), auto_exchange_every("lubricated", 1)
+    (10, 5)
+    >>> auto_exchange_every("dry", 2), auto_exchange_every("dry", 3)
+    (1, 1)
+    """
+    ks = AUTO_EXCHANGE_EVERY.get(model)
+    if ks is None or not 0 <= int(delay) < len(ks):
+        return 1
+    return ks[int(delay)]
 
 
 class SimulationParameters(BaseModel):
@@ -49,7 +68,7 @@ class SimulationParameters(BaseModel):
         Communication step K: structural steps per exchange with the bearing
         (1 = lockstep; in between, the bearing's tangent model about the last
         exchange, ``shaft_dynamics_node.exchange``). ``auto`` in a configuration:
-        :data:`AUTO_EXCHANGE_EVERY` of the model.
+        :func:`auto_exchange_every` of the model and the exchange delay.
     exchange_delay : int
         d, exchanges between sending the kinematics and applying the answer
         (pipelining: up to d requests outstanding; the answer of exchange n - d,
@@ -106,11 +125,14 @@ class SimulationParameters(BaseModel):
     @model_validator(mode="wrap")
     @classmethod
     def _resolve_auto_exchange(cls, data: Any, handler):
-        """``exchange_every: auto`` -> the model's K (:data:`AUTO_EXCHANGE_EVERY`)."""
+        """``exchange_every: auto`` -> the K of the model and the exchange delay
+        (:func:`auto_exchange_every`)."""
         auto = isinstance(data, dict) and data.get("exchange_every") == "auto"
         if auto:
             model = data.get("model", "lubricated")
-            data = {**data, "exchange_every": AUTO_EXCHANGE_EVERY.get(model, 1)}
+            delay = data.get("exchange_delay", 0)
+            delay = delay if isinstance(delay, int) and not isinstance(delay, bool) else 0
+            data = {**data, "exchange_every": auto_exchange_every(model, delay)}
         params = handler(data)
         if auto:
             params._auto_exchange = True

@@ -178,16 +178,18 @@ def run(args: argparse.Namespace) -> int:
 
 def _warn_dry_exchange(cfg) -> None:
     """The accuracy study keeps each model within 1 % of the lockstep up to the K that
-    ``exchange_every: auto`` takes for it (``tribo_common.simulation.AUTO_EXCHANGE_EVERY``,
-    docs/design/communication_step.md): say so when a run exchanges less often."""
-    from tribo_common.simulation import AUTO_EXCHANGE_EVERY
+    ``exchange_every: auto`` takes for it at the run's exchange delay
+    (``tribo_common.simulation.auto_exchange_every``, docs/design/communication_step.md):
+    say so when a run exchanges less often."""
+    from tribo_common.simulation import auto_exchange_every
 
     sim = cfg.simulation
-    largest = AUTO_EXCHANGE_EVERY.get(sim.model)
-    if largest is not None and sim.exchange_every > largest:
-        print(f"note: {sim.model} model with exchange_every = {sim.exchange_every}: envelopes "
-              f"may deviate by more than 1 % from the lockstep (accuracy study: the "
-              f"{sim.model} model stays within 1 % up to K = {largest}); use "
+    largest = auto_exchange_every(sim.model, sim.exchange_delay)
+    if sim.exchange_every > largest:
+        delay = f" at exchange delay d = {sim.exchange_delay}" if sim.exchange_delay else ""
+        print(f"note: {sim.model} model with exchange_every = {sim.exchange_every}{delay}: "
+              f"envelopes may deviate by more than 1 % from the lockstep (accuracy study: "
+              f"the {sim.model} model stays within 1 % up to K = {largest}{delay}); use "
               f"--exchange-every {largest} or less for reference results", flush=True)
 
 

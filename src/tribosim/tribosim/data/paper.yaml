@@ -160,15 +160,14 @@ simulation:
   roller_decimation: 10          # per-roller states every N steps
   # Communication step K: exchange with the bearing every K structural steps, the
   # bearing's tangent model F0 - K0 dq - C0 dqdot + G0 dangle in between (1 = lockstep).
-  # auto: the model's K from benchmarks/bench_exchange_accuracy.py, the largest K keeping
-  # every envelope within 1 % of the lockstep at 1,000 rpm, the lubricated resonance and
-  # 21,000 rpm: 10 for the lubricated model (0.17 %), 2 for the dry one (0.69 %)
-  # (tribo_common.simulation.AUTO_EXCHANGE_EVERY).
+  # auto: the K of the model and the exchange delay from benchmarks/bench_exchange_accuracy.py,
+  # the largest K keeping every envelope within 1 % of the lockstep at 1,000 rpm, the
+  # lubricated resonance and 21,000 rpm: lubricated 10 at d = 0 (0.17 %), 5 at d = 1 or 2;
+  # dry 2 at d = 0 or 1 (0.69 %), 1 at d = 2 (tribo_common.simulation.auto_exchange_every).
   exchange_every: auto
   # Exchange delay d (pipelining): apply the answer of the exchange d exchanges earlier,
   # extrapolated, while up to d requests are outstanding (0 = wait for every answer).
-  # Within 1 % of the lockstep, lubricated: d = 1 with K <= 5, d = 2 with K <= 5 (the
-  # same study); dry: d = 1 with K <= 2, d = 2 only with K = 1.
+  # With exchange_every: auto, the K above follows d.
   exchange_delay: 0
 
 integrator:
