@@ -131,3 +131,44 @@ def test_every_module_imports_on_its_own():
                           timeout=300, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert proc.stdout.strip() == "", proc.stdout
+
+
+def private_imports(name: str, path: Path, known: set[str]) -> list[str]:
+    """``from M import _x`` in module ``name`` where M is a project module and ``_x`` a
+    private name of it (not a dunder; a private submodule of the importer's own package,
+    such as ``from . import _trig``, is that package's business and allowed).
+
+    >>> import tempfile
+    >>> p = Path(tempfile.mkdtemp()) / "m.py"
+    >>> _ = p.write_text("from tribosim.figures import _save, plot\\nfrom tribosim import _trig\\n")
+    >>> private_imports("tribosim.m", p, {"tribosim", "tribosim.figures", "tribosim._trig"})
+    ['tribosim.figures._save (line 1)']
+    """
+    is_pkg = path.name == "__init__.py"
+    here = name.split(".") if is_pkg else name.split(".")[:-1]
+    found = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        base = node.module or ""
+        if node.level:
+            base = ".".join(here[:len(here) - node.level + 1] + ([node.module] if node.module else []))
+        if base.split(".")[0] not in PACKAGES:
+            continue
+        for alias in node.names:
+            n = alias.name
+            if not n.startswith("_") or n.startswith("__"):
+                continue
+            own_submodule = f"{base}.{n}" in known and name.startswith(base + ".")
+            if not own_submodule:
+                found.append(f"{base}.{n} (line {node.lineno})")
+    return found
+
+
+def test_no_private_name_is_imported_across_modules():
+    """What a module keeps private (a leading underscore) no other module imports: a
+    name another module needs is public, with its docstring."""
+    mods = _modules()
+    known = set(mods)
+    found = {name: private_imports(name, path, known) for name, path in mods.items()}
+    assert {k: v for k, v in found.items() if v} == {}

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import RPM
-from .figures import _STYLE, _finish, _line, _plt, _save
+from .figures import MODEL_STYLE, finish_axes, plot_line, pyplot, save_figure
 from .order_map import (bending_mode_orders, order_cut, order_map, point_spectrum,
                         roller_pass_orders)
 from .result import SweepResult
@@ -32,20 +32,20 @@ MAP_RANGE_DB = 80.0
 
 
 def contact_pressure(res: SweepResult, out: Path) -> Path:
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
     for m in res.models:
-        _line(ax[0], res, m, "contact_pressure_inner_max", 1e-6, f"{m}, inner raceway")
-        _line(ax[0], res, m, "contact_pressure_outer_max", 1e-6, f"{m}, outer raceway",
+        plot_line(ax[0], res, m, "contact_pressure_inner_max", 1e-6, f"{m}, inner raceway")
+        plot_line(ax[0], res, m, "contact_pressure_outer_max", 1e-6, f"{m}, outer raceway",
               ls="--", mfc="none")
-        _line(ax[1], res, m, "subsurface_shear_stress_max", 1e-6,
+        plot_line(ax[1], res, m, "subsurface_shear_stress_max", 1e-6,
               f"{m}, principal shear (0.300 p_h at 0.786 b)")
-        _line(ax[1], res, m, "orthogonal_shear_amplitude_max", 1e-6,
+        plot_line(ax[1], res, m, "orthogonal_shear_amplitude_max", 1e-6,
               f"{m}, orthogonal shear amplitude (0.25 p_h at 0.5 b)", ls="--", mfc="none")
-    _finish(ax[0], "max Hertz pressure p_h [MPa]",
+    finish_axes(ax[0], "max Hertz pressure p_h [MPa]",
             "Contact pressure, most loaded roller and slice (input bearing)")
-    _finish(ax[1], "sub-surface shear stress [MPa]", "Sub-surface shear stress, inner raceway")
-    return _save(fig, out / "contact_pressure.png")
+    finish_axes(ax[1], "sub-surface shear stress [MPa]", "Sub-surface shear stress, inner raceway")
+    return save_figure(fig, out / "contact_pressure.png")
 
 
 def _finite_log(values: np.ndarray) -> np.ndarray:
@@ -54,19 +54,19 @@ def _finite_log(values: np.ndarray) -> np.ndarray:
 
 
 def rating_life(res: SweepResult, out: Path) -> Path:
-    plt = _plt()
+    plt = pyplot()
     fig, (ax, aa) = plt.subplots(2, 1, figsize=(9, 8), sharex=True,
                                  gridspec_kw={"height_ratios": (2.2, 1.0)})
     for m in res.models:
-        c = _STYLE.get(m, {}).get("color", "k")
+        c = MODEL_STYLE.get(m, {}).get("color", "k")
         rpm = res.speeds(m) / RPM
         for name, ls, label in (("modified_reference_rating_life", "-", "L_10mr (ISO/TS 16281)"),
                                 ("reference_rating_life", "--", "L_10r (ISO/TS 16281)"),
                                 ("basic_rating_life", ":", "L_10 (ISO 281, race force)")):
             ax.plot(rpm, _finite_log(res.values(m, name)) / 1e6, color=c, ls=ls,
-                    marker=_STYLE.get(m, {}).get("marker"), ms=3, lw=1.2, label=f"{m}, {label}")
+                    marker=MODEL_STYLE.get(m, {}).get("marker"), ms=3, lw=1.2, label=f"{m}, {label}")
         aa.plot(rpm, res.values(m, "reference_life_modification_factor"), color=c,
-                marker=_STYLE.get(m, {}).get("marker"), ms=3, lw=1.2,
+                marker=MODEL_STYLE.get(m, {}).get("marker"), ms=3, lw=1.2,
                 label=f"{m}, a_ISO at P_ref (L_10mr)")
     ax.set_yscale("log")
     ax.set_title("Rating life of the input bearing (lives of 10^6 inner-ring revolutions)",
@@ -75,8 +75,8 @@ def rating_life(res: SweepResult, out: Path) -> Path:
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=7, ncol=2)
     aa.axhline(50.0, color="0.5", lw=0.8, ls=":", label="a_ISO limit 50 (ISO 281)")
-    _finish(aa, "a_ISO [-]")
-    return _save(fig, out / "rating_life.png")
+    finish_axes(aa, "a_ISO [-]")
+    return save_figure(fig, out / "rating_life.png")
 
 
 def order_map_figure(res: SweepResult, out: Path, model: str) -> Path | None:
@@ -84,7 +84,7 @@ def order_map_figure(res: SweepResult, out: Path, model: str) -> Path | None:
     pts = [p for p in res.of(model) if p.traces.get("acceleration_y") is not None]
     if len(pts) < 2:
         return None
-    plt = _plt()
+    plt = pyplot()
     orders = np.arange(0.0, MAX_ORDER + 0.5 * ORDER_STEP, ORDER_STEP)
     amp = order_map(pts, orders)
     rpm = np.array([p.rpm for p in pts])
@@ -124,19 +124,19 @@ def order_map_figure(res: SweepResult, out: Path, model: str) -> Path | None:
     ax.set_title(f"Order map, inner-race y acceleration, {model} (input bearing; order "
                  f"resolution {min(res_o):.3f} to {max(res_o):.3f})", fontsize=10)
     ax.legend(fontsize=7, loc="upper right", framealpha=0.6)
-    return _save(fig, out / f"order_map_{model}.png")
+    return save_figure(fig, out / f"order_map_{model}.png")
 
 
 def order_cut_figure(res: SweepResult, out: Path) -> Path | None:
     if not any(p.traces.get("acceleration_y") is not None for p in res.points):
         return None
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4.8))
     teeth = float(res.teeth)
     ripple = res.metadata.get("ripple_order")
     for m in res.models:
         pts = res.of(m)
-        st = dict(_STYLE.get(m, {}), ms=3, lw=1.2)
+        st = dict(MODEL_STYLE.get(m, {}), ms=3, lw=1.2)
         rpm = [p.rpm for p in pts]
         ax.plot(rpm, order_cut(pts, teeth), label=f"{m}, {teeth:g}x (gear mesh)", **st)
         if ripple:
@@ -144,9 +144,9 @@ def order_cut_figure(res: SweepResult, out: Path) -> Path | None:
             ax.plot(rpm, order_cut(pts, float(ripple)),
                     label=f"{m}, {float(ripple):g}x (torque ripple)", **st)
     ax.set_yscale("log")
-    _finish(ax, "acceleration amplitude [m/s2]",
+    finish_axes(ax, "acceleration amplitude [m/s2]",
             f"Order cut of the inner-race y acceleration at {teeth:g}x (input bearing)")
-    return _save(fig, out / "order_cut.png")
+    return save_figure(fig, out / "order_cut.png")
 
 
 def write_engineering_figures(res: SweepResult, out: str | Path) -> list[Path]:

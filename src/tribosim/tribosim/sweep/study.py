@@ -262,9 +262,9 @@ class StudyResult:
     def plot(self, out: str | Path) -> list[Path]:
         """One PNG per scalar figure against the first varied field (a line per
         combination of the others); figures undefined at every value are skipped."""
-        from .figures import _plt, _save
+        from .figures import pyplot, save_figure
 
-        plt = _plt()
+        plt = pyplot()
         out = Path(out)
         files = []
         x = np.array([v[0] for v in self.values])
@@ -288,7 +288,7 @@ class StudyResult:
             ax.grid(True, alpha=0.3)
             if len(groups) > 1:
                 ax.legend(fontsize=7)
-            files.append(_save(fig, out / f"study_{key}.png"))
+            files.append(save_figure(fig, out / f"study_{key}.png"))
         return files
 
     def write(self, out: str | Path) -> list[Path]:
