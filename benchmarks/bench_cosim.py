@@ -118,7 +118,7 @@ def linear_bearings(raw):
     """The preset's operating point: (speed rad/s, time step s, Excitation, ShaftModel,
     K_b (n_b, 2, 2) N/m, C_b N s/m) -- the lubricated bearings' tangents at the static
     equilibrium under the mean excitation."""
-    from excitation_node.excitation_model import Excitation
+    from tribo_common.excitation.excitation_model import Excitation
     from shaft_dynamics_node.assembly import ShaftModel
     from shaft_dynamics_node.campbell import operating_point
     from shaft_dynamics_node.static import mean_excitation
@@ -261,7 +261,7 @@ def profile_parts(raw, n: int = 20000):
 
     drv = inprocess_driver(raw, duration=1e-4)
     bm = drv.local_bearing_model()
-    from excitation_node.excitation_model import Excitation
+    from tribo_common.excitation.excitation_model import Excitation
     exc = Excitation.from_config(raw, speed=drv.speed)
     drv.initialize(bm, exc)
     integ, o = drv.integrator, drv.integrator.ops

@@ -9,9 +9,9 @@ import time
 import numpy as np
 from tribosim.config import load_yaml
 
-from excitation_node.excitation_model import Excitation
+from tribo_common.excitation.excitation_model import Excitation
 from tribo_common.excitation_exchange import ExcitationSample
-from excitation_node.tabulated import ExcitationTable
+from tribo_common.excitation.tabulated import ExcitationTable
 
 
 def per_call(fn, n):

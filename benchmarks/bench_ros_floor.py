@@ -131,7 +131,7 @@ def _sample_messages():
     per-roller states, the RollerStatesStamped of that response, excitation."""
     import numpy as np
     from tribo_common.ros.excitation_conversions import excitation_to_msg
-    from excitation_node.excitation_model import Excitation
+    from tribo_common.excitation.excitation_model import Excitation
     from tribo_bearing_node.bearing import BearingModel
     from tribo_common.ros.conversions import forces_to_msg, kinematics_to_msg
     from tribo_common.bearing_exchange import BearingKinematicsSample

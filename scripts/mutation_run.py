@@ -53,7 +53,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "sweep": ([f"src/tribosim/tribosim/sweep/{m}.py" for m in
                ("steady_state", "resonance", "envelope", "result", "headline", "grid")],
               ["tests/unit/sweep"]),
-    "excitation": ([f"src/excitation_node/excitation_node/{m}.py" for m in
+    "excitation": ([f"src/tribo_common/tribo_common/excitation/{m}.py" for m in
                     ("parameters", "gear", "motor", "mesh_stiffness", "tabulated", "series")],
                    ["tests/unit/excitation", "tests/unit/test_config_bounds.py"]),
     "launcher": ([f"src/tribosim/tribosim/launcher/{m}.py" for m in

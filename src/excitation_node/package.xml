@@ -3,7 +3,7 @@
 <package format="3">
   <name>excitation_node</name>
   <version>0.1.0</version>
-  <description>PMSM torque ripple and spur-gear mesh force excitation and its ROS 2 publisher node.</description>
+  <description>The ROS 2 node publishing the excitation (motor torque, gear mesh forces) of the model in tribo_common.excitation.</description>
   <maintainer email="tribosim@example.org">tribosim developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -12,10 +12,6 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>tribo_common</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-pydantic</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -17,7 +17,7 @@ setup(
     zip_safe=True,
     maintainer='tribosim developers',
     maintainer_email='tribosim@example.org',
-    description='PMSM torque ripple and spur-gear mesh force excitation and its ROS 2 publisher node.',
+    description='The ROS 2 node publishing the excitation (motor torque, gear mesh forces) of the model in tribo_common.excitation.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -13,7 +13,6 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>tribo_common</exec_depend>
   <exec_depend>tribo_bearing_node</exec_depend>
-  <exec_depend>excitation_node</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-pydantic</exec_depend>

@@ -3,7 +3,7 @@
 <package format="3">
   <name>tribo_common</name>
   <version>0.1.0</version>
-  <description>What every tribosim node package shares: units, validation messages, the bearing exchange types, time stamps, spinning a node, parameter files, the numba cache policy.</description>
+  <description>What every tribosim node package shares: units, validation messages, the bearing exchange types, the excitation model, time stamps, spinning a node, parameter files, the numba cache policy.</description>
   <maintainer email="tribosim@example.org">tribosim developers</maintainer>
   <license>Apache-2.0</license>
 

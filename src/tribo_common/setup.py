@@ -14,7 +14,7 @@ setup(
     zip_safe=True,
     maintainer='tribosim developers',
     maintainer_email='tribosim@example.org',
-    description='What every tribosim node package shares: units, validation messages, the bearing exchange types, time stamps, spinning a node, parameter files, the numba cache policy.',
+    description='What every tribosim node package shares: units, validation messages, the bearing exchange types, the excitation model, time stamps, spinning a node, parameter files, the numba cache policy.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [],

@@ -165,7 +165,7 @@ def test_driver_save_is_readable(raw, tmp_path):
     drv = inprocess_driver(with_sections(raw, simulation={"exchange_every": 1}), "lubricated",
                            duration=0.001)     # the lockstep: after_step at every step
     bm = drv.local_bearing_model()
-    from excitation_node.excitation_model import Excitation
+    from tribo_common.excitation.excitation_model import Excitation
 
     calls = []
     drv.run(bm, Excitation.from_config(raw, speed=drv.speed),

@@ -11,7 +11,7 @@ import pickle
 import pytest
 import yaml
 
-from excitation_node.parameters import ExcitationParameters
+from tribo_common.excitation.parameters import ExcitationParameters
 from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
 from tribo_bearing_node.parameters import BearingParameters
 from tribo_common.simulation import SimulationParameters

@@ -76,13 +76,6 @@ def test_physics_module_imports_no_ros(path):
                                      f"ROS: move the ROS code to the package's ros/ subpackage")
 
 
-#: The imports of another node package that a node package still has: the ROS shaft
-#: master's excitation model of the steps between exchanges (``ros/shaft_dynamics.
-#: local_driver``; docs/architecture.md, "Package boundaries"). Anything else fails.
-MASTER = "shaft_dynamics_node/shaft_dynamics_node/ros/shaft_dynamics.py"
-CROSS_PACKAGE_ALLOWED = {(MASTER, "excitation_node.excitation_model")}
-
-
 def cross_package_imports(package: str) -> set[tuple[str, str]]:
     """(module path relative to src/, imported module) for every import (module- or
     function-level) in ``package`` of another package of the project."""
@@ -107,10 +100,12 @@ def cross_package_imports(package: str) -> set[tuple[str, str]]:
 def test_node_packages_import_no_other_node_package(package):
     """A node package (and tribo_common) imports tribo_common and ROS only: the
     in-process composition of the models is tribosim's (tribosim.composition)."""
-    assert cross_package_imports(package) - CROSS_PACKAGE_ALLOWED == set()
+    assert cross_package_imports(package) == set()
 
 
-def test_the_cross_package_check_sees_the_allowed_sites():
-    """The walk finds the master's local-model imports (so it does detect imports), and
-    the list names nothing that is gone."""
-    assert cross_package_imports("shaft_dynamics_node") == CROSS_PACKAGE_ALLOWED
+def test_the_cross_package_check_sees_imports():
+    """The walk does detect imports of another package: tribosim composes the node
+    packages (module-level and function-level imports alike)."""
+    found = cross_package_imports("tribosim")
+    assert ("tribosim/tribosim/cosim.py", "tribo_bearing_node.bearing") in found
+    assert ("tribosim/tribosim/sweep/point.py", "shaft_dynamics_node.cosim_driver") in found

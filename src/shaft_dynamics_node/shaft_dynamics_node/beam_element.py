@@ -9,7 +9,7 @@ DOFs in the order ``[y, z, psi_y, psi_z, phi]``:
 * ``psi_z`` -- the same for the x-z plane, equal to dz/dx in the Euler-Bernoulli
   limit (minus the rotation about +y), rad;
 * ``phi`` -- torsion (twist) angle, rad, positive in the sense of the applied torque
-  ``torque_x`` (the rotation sense, see :mod:`excitation_node.excitation_model`);
+  ``torque_x`` (the rotation sense, see :mod:`tribo_common.excitation.excitation_model`);
   torsion is uncoupled from bending in this linear model.
 
 With slopes rather than rotation vectors both bending planes use the identical

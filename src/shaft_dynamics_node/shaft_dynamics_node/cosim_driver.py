@@ -82,7 +82,7 @@ class CoSimDriver:
         bearing that serves the run, when it is not ``bearing_model``'s (the ROS
         master reads it from the bearing node: :meth:`use_roller_set`).
     excitation_model : ExcitationProvider, optional
-        The configured excitation at ``run.speed`` (``excitation_node.excitation_model.
+        The configured excitation at ``run.speed`` (``tribo_common.excitation.excitation_model.
         Excitation``): the mean load of the static solve and the steps between exchanges.
 
     :func:`build_driver` builds the parameter objects from a dict of sections (the ROS

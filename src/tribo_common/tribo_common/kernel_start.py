@@ -29,8 +29,7 @@ from .numba_cache import (compile_error_text, compile_lock, ensure_writable_cach
 
 #: Packages whose sources the compiled kernels depend on (the kernels' own packages and
 #: what they import); found without importing them.
-KERNEL_PACKAGES = ("tribo_common", "tribo_bearing_node", "shaft_dynamics_node",
-                   "excitation_node")
+KERNEL_PACKAGES = ("tribo_common", "tribo_bearing_node", "shaft_dynamics_node")
 
 #: Prefix of the progress lines on stdout (read by ``tribosim.launch``).
 STATE_PREFIX = "STATE "

@@ -5,7 +5,7 @@ physics packages -- ``tribo_common.simulation.SimulationParameters`` (``simulati
 ``shaft_dynamics_node.parameters.ShaftParameters`` (``shaft`` + ``gear.pinion``) and
 ``IntegratorParameters`` (``integrator``), ``tribo_bearing_node.parameters.
 BearingParameters`` (``bearing``, ``solids``, ``lubricant``, ``film_solver``),
-``excitation_node.parameters.ExcitationParameters`` (``motor``, ``gear`` at
+``tribo_common.excitation.parameters.ExcitationParameters`` (``motor``, ``gear`` at
 ``simulation.speed``) -- into one object validated once, at load: the errors of all
 sections are reported together, one line per bad field, naming the dotted field, the
 value and what was expected (``tribo_common.validation.format_validation_error``).
@@ -27,7 +27,7 @@ from tribo_common.simulation import SimulationParameters
 from tribo_common.units import RPM  # noqa: F401 - the CLI and the sweep take it from here
 
 if TYPE_CHECKING:      # imported when a Config is validated (the bearing's pulls in numba)
-    from excitation_node.parameters import ExcitationParameters
+    from tribo_common.excitation.parameters import ExcitationParameters
     from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
     from tribo_bearing_node.parameters import BearingParameters
 
@@ -89,7 +89,7 @@ def yaml_error_text(path: Path, exc: Exception) -> str:
 def section_models() -> dict[str, Callable[[dict[str, Any]], Any]]:
     """The typed sections of a :class:`Config`: attribute -> its validator from the raw
     sections (each raises ``ValueError`` with ``"; "``-separated field parts)."""
-    from excitation_node.parameters import ExcitationParameters
+    from tribo_common.excitation.parameters import ExcitationParameters
     from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
     from tribo_bearing_node.parameters import BearingParameters
 
@@ -150,7 +150,7 @@ class FieldBound:
 def _section_roots() -> list[tuple[type, str, dict[str, str]]]:
     """(section model, YAML prefix of its fields, fields read from elsewhere) of every
     model a :class:`Config` composes (:func:`section_models`)."""
-    from excitation_node.parameters import ExcitationParameters
+    from tribo_common.excitation.parameters import ExcitationParameters
     from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
     from tribo_bearing_node.parameters import BearingParameters
 

@@ -3,7 +3,7 @@
 The three models are coupled through the same interfaces the ROS nodes use: a
 bearing-force provider (``compute(kinematics) -> forces``, default the bearing
 model :class:`tribo_bearing_node.bearing.BearingModel`) and an excitation provider
-(``sample(step, time)``, default :class:`excitation_node.excitation_model.
+(``sample(step, time)``, default :class:`tribo_common.excitation.excitation_model.
 Excitation`); the shaft side is :class:`shaft_dynamics_node.cosim_driver.CoSimDriver`
 (docs/design/integrator.md 9.6).
 The configuration is validated once (``tribosim.config.Config``, its overrides a new
@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from excitation_node.excitation_model import Excitation
+from tribo_common.excitation.excitation_model import Excitation
 from shaft_dynamics_node.cosim_driver import CoSimDriver
 from tribo_bearing_node.bearing import BearingModel
 

@@ -1,4 +1,4 @@
-"""The excitation at the pinion node (excitation_node.excitation_model)."""
+"""The excitation at the pinion node (tribo_common.excitation.excitation_model)."""
 from __future__ import annotations
 
 import copy
@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from tribosim.config import DEFAULT_CONFIG, load_yaml
 
-from excitation_node.excitation_model import Excitation
+from tribo_common.excitation.excitation_model import Excitation
 from tribo_common.excitation_exchange import ExcitationProvider, ExcitationSample
-from excitation_node.parameters import ExcitationParameters
-from excitation_node.series import ExcitationSeries
-from excitation_node.tabulated import ExcitationTable
+from tribo_common.excitation.parameters import ExcitationParameters
+from tribo_common.excitation.series import ExcitationSeries
+from tribo_common.excitation.tabulated import ExcitationTable
 
 RPM = 2.0 * math.pi / 60.0
 TAN20 = math.tan(math.radians(20.0))

@@ -1,4 +1,4 @@
-"""Spur gear pair geometry, mesh frequency and mesh forces (excitation_node.gear)."""
+"""Spur gear pair geometry, mesh frequency and mesh forces (tribo_common.excitation.gear)."""
 from __future__ import annotations
 
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from excitation_node.gear import GearPair, SpurGear, mesh_frequency
+from tribo_common.excitation.gear import GearPair, SpurGear, mesh_frequency
 
 RPM = 2.0 * math.pi / 60.0
 A20 = math.radians(20.0)

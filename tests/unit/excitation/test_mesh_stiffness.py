@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from excitation_node.mesh_stiffness import RectangularMeshStiffness, fluctuation_from_contact_ratio
+from tribo_common.excitation.mesh_stiffness import RectangularMeshStiffness, fluctuation_from_contact_ratio
 
 def test_pairs_in_contact_alternate_with_the_contact_ratio():
     km = RectangularMeshStiffness(1.6, 3.0e8)

@@ -1,4 +1,4 @@
-"""Motor torque-speed curve and torque ripple (excitation_node.motor)."""
+"""Motor torque-speed curve and torque ripple (tribo_common.excitation.motor)."""
 from __future__ import annotations
 
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from excitation_node.motor import TorqueRipple, TorqueSpeedCurve
+from tribo_common.excitation.motor import TorqueRipple, TorqueSpeedCurve
 
 RPM = 2.0 * math.pi / 60.0
 PRESET = TorqueSpeedCurve(peak_torque=68.0, rated_power=54000.0, max_speed=21000 * RPM)

@@ -1,4 +1,4 @@
-"""Parameter models of the excitation (excitation_node.parameters)."""
+"""Parameter models of the excitation (tribo_common.excitation.parameters)."""
 from __future__ import annotations
 
 import copy
@@ -8,7 +8,7 @@ import pytest
 from pydantic import ValidationError
 from tribosim.config import DEFAULT_CONFIG, load_yaml
 
-from excitation_node.parameters import (ExcitationParameters, GearParameters, MotorParameters,
+from tribo_common.excitation.parameters import (ExcitationParameters, GearParameters, MotorParameters,
                                         RippleParameters)
 
 RPM = 2.0 * math.pi / 60.0

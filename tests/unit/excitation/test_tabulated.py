@@ -1,4 +1,4 @@
-"""Tabulated excitation from a CSV file (excitation_node.tabulated)."""
+"""Tabulated excitation from a CSV file (tribo_common.excitation.tabulated)."""
 from __future__ import annotations
 
 import math
@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from excitation_node.tabulated import ExcitationTable
+from tribo_common.excitation.tabulated import ExcitationTable
 
 DATA = Path(__file__).parent / "data"
 HEADER = "time [s],force_y [N],force_z [N],torque_x [N m]"

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from excitation_node.excitation_model import Excitation
+from tribo_common.excitation.excitation_model import Excitation
 from shaft_dynamics_node.communication_step_excitation import CommunicationStepExcitation
 from tribosim.config import load_config
 

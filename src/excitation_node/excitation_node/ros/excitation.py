@@ -1,5 +1,6 @@
-"""``excitation``: publishes the excitation (motor torque, gear mesh forces) for
-each step of the simulation clock on ``excitation_state``.
+"""``excitation``: publishes the excitation (motor torque, gear mesh forces; the model
+:class:`tribo_common.excitation.excitation_model.Excitation`) for each step of the
+simulation clock on ``excitation_state``.
 
 The excitation does not depend on the shaft state, so the node runs ahead of the
 master by at most ``window`` steps: it publishes step k once the simulation clock
@@ -37,10 +38,11 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from tribo_interfaces.msg import ExcitationState
 
+from tribo_common.excitation.excitation_model import Excitation
 from tribo_common.fast_exit import console_entry
-from tribo_common.ros.executor import FailureReporter, run_node
-
 from tribo_common.ros.excitation_conversions import excitation_to_msg
+from tribo_common.ros.executor import FailureReporter, run_node
+from tribo_common.ros.params import sections_or_preset
 
 EXCITATION_SECTIONS = ("motor", "gear", "simulation")
 
@@ -70,10 +72,6 @@ class ExcitationPublisher(Node):
     def __init__(self, **kwargs):
         super().__init__("excitation", automatically_declare_parameters_from_overrides=True,
                          **kwargs)
-        from tribo_common.ros.params import sections_or_preset
-
-        from ..excitation_model import Excitation
-
         raw = sections_or_preset(self, EXCITATION_SECTIONS)
         self.excitation = Excitation.from_config(raw)
         sim = raw.get("simulation", {})

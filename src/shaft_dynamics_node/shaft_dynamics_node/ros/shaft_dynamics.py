@@ -68,10 +68,10 @@ from .run_graph import RECORDER_NODE, ForeignEndpoint, RunGraph
 
 def local_driver(raw: dict, model: str | None):
     """The master's driver: the shaft, its integrator and, for the steps between
-    exchanges (K > 1), the configured excitation model. It builds no bearing model: the
-    static initial state is solved with the served bearing and the contact rule takes
-    that bearing's roller set (``ShaftDynamicsMaster.run``)."""
-    from excitation_node.excitation_model import Excitation
+    exchanges (K > 1), the configured excitation model (``tribo_common.excitation``). It
+    builds no bearing model: the static initial state is solved with the served bearing
+    and the contact rule takes that bearing's roller set (``ShaftDynamicsMaster.run``)."""
+    from tribo_common.excitation.excitation_model import Excitation
 
     from ..cosim_driver import build_driver
     from tribo_common.simulation import SimulationParameters

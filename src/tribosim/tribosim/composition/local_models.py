@@ -3,7 +3,7 @@
 A co-simulation driver (``shaft_dynamics_node.cosim_driver.CoSimDriver``) takes the
 run's bearing model and configured excitation as objects; this module builds them
 from the configuration's sections (``tribo_bearing_node.bearing.BearingModel`` and
-``excitation_node.excitation_model.Excitation`` at the run's speed), composes the
+``tribo_common.excitation.excitation_model.Excitation`` at the run's speed), composes the
 driver, and runs it in the fused numba loop (:mod:`.fused_loop`).
 """
 from __future__ import annotations
@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from excitation_node.excitation_model import Excitation
-from excitation_node.parameters import ExcitationParameters
+from tribo_common.excitation.excitation_model import Excitation
+from tribo_common.excitation.parameters import ExcitationParameters
 from shaft_dynamics_node.cosim_driver import CoSimDriver, progress_bar
 from shaft_dynamics_node.history import HistoryBuffers
 from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters

@@ -126,12 +126,12 @@ gear:
   # (the study replaced its transmission model's forces by sinusoids of the same magnitude
   # and frequency): amplitude as a fraction of the mean force, 0 <= b < 1; or
   # "contact_ratio" to derive it from the transverse contact ratio with a rectangular-wave
-  # mesh stiffness (0.354 for this pair, an upper estimate; excitation_node.mesh_stiffness).
+  # mesh stiffness (0.354 for this pair, an upper estimate; tribo_common.excitation.mesh_stiffness).
   mesh_fluctuation: 0.10         # fraction of the mean force (dimensionless)
   mesh_phase: 0.0                # phase of the mesh fluctuation at shaft angle 0, rad
   # Optional tabulated excitation from an external transmission model, replacing the
   # analytic motor torque and mesh forces: a CSV file with columns "time [s], force_y [N],
-  # force_z [N], torque_x [N m]" (excitation_node.tabulated; a relative path is resolved
+  # force_z [N], torque_x [N m]" (tribo_common.excitation.tabulated; a relative path is resolved
   # against the base_dir given to Excitation.from_config, default the working directory).
   # Absent: analytic excitation. Example (period, s, optional: default the table's span):
   # table:
@@ -144,7 +144,7 @@ motor:
   max_speed: 2199.114857512855   # 21,000 rpm, rad/s
   # Torque ripple T_mean (1 + amplitude sin(harmonic_order pole_pairs theta + phase)), at
   # harmonic_order * pole_pairs * speed / (2 pi) Hz (5 kHz at 12,500 rpm). Not given by the
-  # study; defaults (excitation_node.motor): 6th electrical harmonic, the classic PMSM ripple
+  # study; defaults (tribo_common.excitation.motor): 6th electrical harmonic, the classic PMSM ripple
   # order from the 5th and 7th space harmonics; an 8-pole rotor; a few per cent amplitude.
   ripple:
     pole_pairs: 4

@@ -312,7 +312,7 @@ def run_point_embedded(config: Config | dict[str, Any], point: SweepPoint,
         Directory of the configuration file (for a tabulated excitation; default the
         Config's).
     """
-    from excitation_node.excitation_model import Excitation
+    from tribo_common.excitation.excitation_model import Excitation
     from shaft_dynamics_node.cosim_driver import CoSimDriver
     from ..composition.fused_loop import FusedLoop
     from tribo_bearing_node.bearing import BearingModel

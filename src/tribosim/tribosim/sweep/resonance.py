@@ -222,9 +222,10 @@ def excitation_orders(raw: dict[str, Any]) -> tuple[float, ...]:
     """Orders per revolution of the excitation: gear mesh z_p, and the torque ripple
     (harmonic order x pole pairs) when its amplitude is not zero.
 
-    Uses ``excitation_node``'s model (its mesh and ripple frequencies at 1 rev/s).
+    Uses the excitation model of ``tribo_common.excitation`` (its mesh and ripple
+    frequencies at 1 rev/s).
     """
-    from excitation_node.excitation_model import Excitation
+    from tribo_common.excitation.excitation_model import Excitation
 
     from ..config import as_config
 

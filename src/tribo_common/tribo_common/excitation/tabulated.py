@@ -8,7 +8,7 @@ starting with ``#`` are comments; the first other line is the header, one
 
 SI units only (anything else is an error, not converted); further columns are
 ignored, so a file written by :meth:`ExcitationSeries.to_csv
-<excitation_node.series.ExcitationSeries.to_csv>` is a valid table. Values between
+<tribo_common.excitation.series.ExcitationSeries.to_csv>` is a valid table. Values between
 rows are interpolated linearly. Time must increase strictly.
 
 Periodic tables repeat with period ``P``: by default the table spans one period

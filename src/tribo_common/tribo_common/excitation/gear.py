@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from excitation_node import _trig
+from tribo_common.excitation import _trig
 from tribo_common.validation import FieldError, require_positive
 
 #: Relative tolerance for "same module" and absolute (rad) for "same pressure angle".

@@ -3,11 +3,11 @@
 One interface for two sources:
 
 * analytic: the PMSM's mean torque from its torque-speed curve at the imposed
-  speed, with ripple (:mod:`excitation_node.motor`), and the spur mesh forces
+  speed, with ripple (:mod:`tribo_common.excitation.motor`), and the spur mesh forces
   from the instantaneous torque with a mesh-frequency fluctuation
-  (:mod:`excitation_node.gear`);
+  (:mod:`tribo_common.excitation.gear`);
 * tabulated: forces and torque from an external transmission model, read from
-  a CSV file (:mod:`excitation_node.tabulated`).
+  a CSV file (:mod:`tribo_common.excitation.tabulated`).
 
 Conventions, for both sources:
 
@@ -16,7 +16,7 @@ Conventions, for both sources:
   angles of docs/design/system.md 1.3 (from +z towards +y);
 * ``force_y = mesh_force_tangential`` and ``force_z = mesh_force_radial``: the
   force the wheel exerts on the pinion (sign convention in
-  :mod:`excitation_node.gear`; both positive for a driving torque);
+  :mod:`tribo_common.excitation.gear`; both positive for a driving torque);
 * ``torque_x = motor_torque``: the instantaneous motor (driving) torque,
   positive in the sense of rotation. The mesh force acts at the pinion node,
   on the axis; its moment about the axis, ``F_t r_p``, which balances the
@@ -38,12 +38,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from excitation_node import _trig
+from tribo_common.excitation import _trig
 from tribo_common.validation import FieldError
 from tribo_common.excitation_exchange import ExcitationSample
-from excitation_node.parameters import ExcitationParameters
-from excitation_node.series import ExcitationSeries
-from excitation_node.tabulated import ExcitationTable
+from tribo_common.excitation.parameters import ExcitationParameters
+from tribo_common.excitation.series import ExcitationSeries
+from tribo_common.excitation.tabulated import ExcitationTable
 
 
 class _AnalyticSource:

@@ -8,7 +8,7 @@ single :class:`ValueError`.
 
 The geometric and physical consistency checks (tip above pitch circle, meshing
 pair, rated power reachable, speed within the motor's range) are those of the
-physics classes (:mod:`excitation_node.gear`, :mod:`excitation_node.motor`),
+physics classes (:mod:`tribo_common.excitation.gear`, :mod:`tribo_common.excitation.motor`),
 run from the models' validators, so a directly built object and a configured
 one are checked identically.
 """
@@ -21,9 +21,9 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from tribo_common.validation import format_validation_error
-from excitation_node.gear import GearPair, SpurGear
-from excitation_node.mesh_stiffness import fluctuation_from_contact_ratio
-from excitation_node.motor import TorqueRipple, TorqueSpeedCurve
+from tribo_common.excitation.gear import GearPair, SpurGear
+from tribo_common.excitation.mesh_stiffness import fluctuation_from_contact_ratio
+from tribo_common.excitation.motor import TorqueRipple, TorqueSpeedCurve
 
 _FROZEN = ConfigDict(extra="forbid", frozen=True)
 _FLUCTUATION_EXPECTED = ("expected a fraction of the mean force, 0 <= mesh_fluctuation < 1, "
@@ -46,7 +46,7 @@ def _validate(model: type[BaseModel], data: Any, section: str,
 
 class RippleParameters(BaseModel):
     """Torque ripple (``motor.ripple``); the defaults and their reasons are in
-    :mod:`excitation_node.motor`."""
+    :mod:`tribo_common.excitation.motor`."""
 
     model_config = _FROZEN
 
@@ -122,7 +122,7 @@ class SpurGearParameters(BaseModel):
 class TableParameters(BaseModel):
     """Tabulated excitation (``gear.table``): a CSV file from an external transmission
     model replacing the analytic motor and mesh forces (format in
-    :mod:`excitation_node.tabulated`)."""
+    :mod:`tribo_common.excitation.tabulated`)."""
 
     model_config = _FROZEN
 
@@ -174,7 +174,7 @@ class GearParameters(BaseModel):
         """Mesh fluctuation amplitude ``b``, fraction of the mean force.
 
         ``contact_ratio`` is resolved with
-        :func:`~excitation_node.mesh_stiffness.fluctuation_from_contact_ratio`.
+        :func:`~tribo_common.excitation.mesh_stiffness.fluctuation_from_contact_ratio`.
         """
         if self.mesh_fluctuation == "contact_ratio":
             return fluctuation_from_contact_ratio(self.pair().contact_ratio)

@@ -90,7 +90,7 @@ class ExcitationSeries:
         """Write every field to a CSV file, header ``name [unit]``, 17 significant digits.
 
         The file reads back exactly with :meth:`read_csv` and is a valid table for
-        :class:`~excitation_node.tabulated.ExcitationTable`.
+        :class:`~tribo_common.excitation.tabulated.ExcitationTable`.
         """
         path = Path(path)
         header = ",".join(f"{name} [{unit}]" for name, unit in UNITS.items())

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
-from excitation_node import _trig
+from tribo_common.excitation import _trig
 from tribo_common.validation import FieldError, require_positive, speed_text
 from tribo_common.units import RPM
 
