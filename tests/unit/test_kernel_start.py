@@ -187,6 +187,16 @@ def test_ensure_kernels_compiles_once_per_fingerprint(cache_dir, monkeypatch):
     assert calls == ["run", "embedded", "run"]
 
 
+def test_the_compile_command_offers_every_kernel_set():
+    """``tribosim compile --set`` lists the sets without importing tribosim.kernels (which
+    loads the configuration models at ``tribosim --help``): the two tuples must agree."""
+    from tribosim import kernels
+    from tribosim.commands import compile as compile_command
+
+    assert compile_command.KERNEL_SETS == kernels.KERNEL_SETS
+    assert all(kernels.groups(k) for k in compile_command.KERNEL_SETS)  # each one compiles
+
+
 def test_a_kernel_that_does_not_compile_ends_the_command_naming_it(cache_dir, monkeypatch,
                                                                   broken_kernel, capsys):
     from tribosim import cli, kernels

@@ -1,6 +1,7 @@
 """The project's import graph: no cycles (function-level imports included, where a cycle
 hides from the interpreter until the function runs), and every module imports on its
-own, in a fresh interpreter state, whatever was imported before it."""
+own, in a fresh interpreter state, whatever was imported before it; ``tribosim --help``
+loads none of the heavy dependencies."""
 from __future__ import annotations
 
 import ast
@@ -172,3 +173,25 @@ def test_no_private_name_is_imported_across_modules():
     known = set(mods)
     found = {name: private_imports(name, path, known) for name, path in mods.items()}
     assert {k: v for k, v in found.items() if v} == {}
+
+
+#: What ``tribosim --help`` must not load: the commands import these when they run
+#: (tribosim.commands), so that the help and a mistyped option answer at once.
+HEAVY = ("numpy", "scipy", "numba", "pydantic", "matplotlib", "yaml", "mcap", "rclpy", "dask")
+
+
+def _heavy_loaded_by(code: str) -> list[str]:
+    """The modules of :data:`HEAVY` that ``code`` loads, run in a fresh interpreter."""
+    probe = f"{code}\nimport sys\nprint(' '.join(m for m in {HEAVY!r} if m in sys.modules))\n"
+    proc = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc.stdout.split()
+
+
+def test_the_help_loads_no_heavy_dependency():
+    assert _heavy_loaded_by("from tribosim.cli import build_parser\nbuild_parser()") == []
+
+
+def test_the_help_check_sees_a_heavy_import():
+    assert _heavy_loaded_by("import numpy") == ["numpy"]

@@ -2,8 +2,8 @@
 
 The step kernels take named records (named tuples of arrays: the step operators, the
 shaft state, the history, the exchange state). Numba's dispatcher resolves the type of
-a named tuple in Python on every call (about 0.2 us per array it holds, measured with
-numba 0.68), which the per-step provider path would pay several times per step. The
+a named tuple in Python on every call (a cost per array it holds), which the per-step
+provider path would pay several times per step. The
 arrays of these records never change type during a run, so :class:`BoundKernel`
 resolves the signature once, at its first call, and then calls the compiled entry point
 for it directly (``Dispatcher.compile(signature)`` returns it, loading it from the disk

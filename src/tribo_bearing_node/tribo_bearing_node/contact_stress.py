@@ -46,13 +46,17 @@ Units SI: Pa, m.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from tribo_common.bearing_exchange import CONTACT_STRESS_ROWS, ROLLER_ROWS, ContactStressTable
+from tribo_common.numba_cache import invalidate_if_changed
 
-from .contact import LOAD_DEFLECTION_CODES, PROFILE_UNIFORM, load_per_length
+from . import contact
+from .contact import (LOAD_DEFLECTION_CODES, PROFILE_UNIFORM, crown_profile, load_per_length,
+                      profile_kind, slice_centres)
 
 #: tau_1,max / p_h: the largest principal shear stress below a Hertz line contact.
 MAX_SHEAR_STRESS_RATIO = 0.30028
@@ -132,8 +136,6 @@ def stress_geometry(params) -> np.ndarray:
     E' (Pa), R_x inner and outer (m), the load-deflection law code, l_a (m), the
     smallest crown drop over the slices (m) and 1.0 for a uniform profile (else 0.0).
     """
-    from .contact import crown_profile, profile_kind, slice_centres
-
     b = params.bearing
     c = b.contact
     e_red = params.reduced_modulus
@@ -236,8 +238,6 @@ def slice_loads(deformation: np.ndarray, params) -> np.ndarray:
         Roller contact deformations delta, m (any shape).
     params : BearingParameters
     """
-    from .contact import crown_profile, slice_centres
-
     c = params.bearing.contact
     la = c.active_length
     e_red = params.reduced_modulus
@@ -283,12 +283,6 @@ def slice_stresses(deformation: np.ndarray, params) -> dict[str, np.ndarray]:
 # these kernels call the contact law of contact.py: numba keys their cache on this file
 # only, so rebuild it when that source changes (tribo_common.numba_cache, rule 2)
 def _flush_stale_caches() -> None:
-    from pathlib import Path
-
-    from tribo_common.numba_cache import invalidate_if_changed
-
-    from . import contact
-
     sources = [Path(__file__), Path(contact.__file__)]
     for kernel in (fill_contact_stress, roller_table_stress, _fill_slice_loads):
         invalidate_if_changed(kernel, sources)

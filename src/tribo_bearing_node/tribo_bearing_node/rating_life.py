@@ -52,6 +52,8 @@ import numpy as np
 
 from tribo_common.units import RPM
 
+from .validity import static_load_rating
+
 #: Weibull exponent of the life-load relation of roller bearings.
 LIFE_EXPONENT = 10.0 / 3.0
 #: Material factor b_m of cylindrical roller bearings (ISO 281:2007 Table 1).
@@ -438,8 +440,6 @@ def default_dynamic_load_rating(params) -> float:
 
 def default_fatigue_load_limit(params) -> float:
     """:func:`fatigue_load_limit` from the ISO 76 static rating of the geometry, N."""
-    from .validity import static_load_rating
-
     b = params.bearing
     c0 = static_load_rating(b.roller_diameter, b.pitch_diameter, b.roller_count,
                             b.contact.active_length)

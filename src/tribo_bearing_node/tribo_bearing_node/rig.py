@@ -125,8 +125,8 @@ class LatencyStatistics:
 
     def percentiles(self, qs) -> list[float]:
         """Several percentiles over the window in one pass (one partition of the window:
-        the diagnostics run in the node's executor between requests, and two separate
-        calls over 100,000 samples took 2 x 3-10 ms there), s."""
+        the diagnostics run in the node's executor between requests, where each
+        partition of 100,000 samples delays the next answer), s."""
         w = self._window()
         return [float(v) for v in np.percentile(w, list(qs))] if w.size else [math.nan] * len(qs)
 

@@ -42,6 +42,8 @@ import math
 
 import numpy as np
 
+from .kinematics_input import state_arrays
+
 #: Largest speed factor n d_m the model is used for, mm rpm.
 MAX_SPEED_DM = 2.0e6
 #: Default largest |y|, |z| of a bearing state accepted by the service, m.
@@ -189,7 +191,6 @@ class StateLimits:
         "not a finite number", not "out of range")."""
         if self._within(kin):
             return
-        from .kinematics_input import state_arrays
 
         arrays = state_arrays(kin)           # raises for NaN, inf, shapes, negative speed
         for name, row, unit, parameter in _BOUNDED:

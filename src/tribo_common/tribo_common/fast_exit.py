@@ -3,15 +3,15 @@
 A ROS process of a run (a node, or the ``tribosim run --transport ros`` launcher) has,
 when its ``main`` returns, shut down its ROS context (rclpy finalises its logging with
 it), written and closed its files and joined its threads. What CPython's interpreter
-finalisation still did after that -- freeing the modules and the native objects of
-numba, LLVM and Fast DDS -- took 0.4-0.6 s per process here (0.15 s for a process
-with rclpy alone), measured from the last line of ``main`` to the process's end, and
-it lay on the run's tear-down path: the master's exit starts the servers' shutdown, the
+finalisation still does after that -- freeing the modules and the native objects of
+numba, LLVM and Fast DDS -- takes a sizeable fraction of a second per process, and it
+lies on the run's tear-down path: the master's exit starts the servers' shutdown, the
 servers' the recorder's, and the launcher's ends ``make run``
 (docs/design/communication_step.md 16.8). :func:`exit_now` skips it.
 """
 from __future__ import annotations
 
+import ctypes
 import os
 import sys
 from typing import Callable, NoReturn, Optional
@@ -26,8 +26,6 @@ def exit_now(code: int) -> NoReturn:
         except (OSError, ValueError):      # closed or broken: nothing more to say
             pass
     try:
-        import ctypes  # here: only on the fast-exit path (Linux prctl)
-
         ctypes.CDLL(None).fflush(None)     # C stdio (rcutils' console logging)
     except (OSError, AttributeError):      # no C library to load: nothing buffered there
         pass

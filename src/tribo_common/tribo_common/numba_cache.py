@@ -28,6 +28,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import os
+import platform
 import re
 import sys
 import tempfile
@@ -135,8 +136,6 @@ def kernel_fingerprint(package_dirs: Iterable[Path]) -> str:
     numba and Python versions and this processor (numba's cache is per CPU)."""
     # numba and llvmlite here, not at the top: this module must be importable before numba
     # reads its configuration (ensure_writable_cache sets NUMBA_CACHE_DIR first)
-    import platform
-
     import llvmlite.binding as llvm
     import numba
 

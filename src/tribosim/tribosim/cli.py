@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
+from tribo_common.fast_exit import exit_now
 from tribo_common.kernel_start import KernelCompileError
 
 #: (name, module, one-line help) of every subcommand, in --help order.
@@ -86,8 +88,6 @@ def os_error_text(exc: OSError) -> str:
 
 def _silence_stdout() -> None:
     """After a broken pipe: point stdout at /dev/null so the exit flush does not fail."""
-    import os
-
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
@@ -98,7 +98,7 @@ def _silence_stdout() -> None:
 #: Set by a command whose process has nothing left to finalise when it returns (the ROS
 #: launcher: its nodes stopped, its files written and closed, its ROS context shut
 #: down); the console script then leaves at once (tribo_common.fast_exit: Python's
-#: finalisation took 0.47 s of ``make run`` after the last line, measured).
+#: finalisation would otherwise lengthen ``make run`` after its last line).
 _FAST_EXIT = [False]
 
 
@@ -112,8 +112,6 @@ def console_main() -> None:
     the command asked for it, :func:`request_fast_exit`)."""
     code = main()
     if _FAST_EXIT[0]:
-        from tribo_common.fast_exit import exit_now
-
         exit_now(code)
     sys.exit(code)
 

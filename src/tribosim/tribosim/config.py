@@ -17,19 +17,20 @@ same models from its ROS parameters, so it validates them identically
 from __future__ import annotations
 
 import copy
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Mapping
+from typing import Any, Callable, Mapping
 
+import annotated_types as at
 import yaml
+from pydantic import BaseModel
+from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
+from tribo_bearing_node.parameters import BearingParameters
+from tribo_common.excitation.parameters import ExcitationParameters
 from tribo_common.preset import packaged_preset
 from tribo_common.simulation import SimulationParameters
 from tribo_common.units import RPM  # noqa: F401 - the CLI and the sweep take it from here
-
-if TYPE_CHECKING:      # imported when a Config is validated (the bearing's pulls in numba)
-    from tribo_common.excitation.parameters import ExcitationParameters
-    from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
-    from tribo_bearing_node.parameters import BearingParameters
 
 #: The preset of the study: package data of tribosim (``tribosim/data/paper.yaml``; the
 #: repository's ``config/paper.yaml`` is a link to it), found by the one lookup of the project.
@@ -89,10 +90,6 @@ def yaml_error_text(path: Path, exc: Exception) -> str:
 def section_models() -> dict[str, Callable[[dict[str, Any]], Any]]:
     """The typed sections of a :class:`Config`: attribute -> its validator from the raw
     sections (each raises ``ValueError`` with ``"; "``-separated field parts)."""
-    from tribo_common.excitation.parameters import ExcitationParameters
-    from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
-    from tribo_bearing_node.parameters import BearingParameters
-
     return {"simulation": SimulationParameters.from_config,
             "shaft": ShaftParameters.from_config,
             "integrator": IntegratorParameters.from_config,
@@ -150,10 +147,6 @@ class FieldBound:
 def _section_roots() -> list[tuple[type, str, dict[str, str]]]:
     """(section model, YAML prefix of its fields, fields read from elsewhere) of every
     model a :class:`Config` composes (:func:`section_models`)."""
-    from tribo_common.excitation.parameters import ExcitationParameters
-    from shaft_dynamics_node.parameters import IntegratorParameters, ShaftParameters
-    from tribo_bearing_node.parameters import BearingParameters
-
     return [(SimulationParameters, "simulation", {}),
             (ShaftParameters, "shaft", {"pinion": "gear.pinion"}),
             (IntegratorParameters, "integrator", {}),
@@ -166,11 +159,6 @@ def model_bounds(model: type, prefix: str = "", moved: Mapping[str, str] | None 
     """The numeric bounds (``gt``, ``ge``, ``lt``, ``le``, ``allow_inf_nan``) of every
     field of a pydantic model and of the models nested in it, by dotted path; a path
     bounded by two models gets the tighter bound of each side."""
-    import typing
-
-    import annotated_types as at
-    from pydantic import BaseModel
-
     out = {} if out is None else out
     for name, info in model.model_fields.items():
         path = (moved or {}).get(name) or (f"{prefix}.{name}" if prefix else name)

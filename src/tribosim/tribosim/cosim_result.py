@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from .config import RPM
+from .plot_points import min_max_points as pts
 
 
 #: (attribute, CSV unit) of the tracked roller's fields.
@@ -344,8 +345,6 @@ class CoSimResult:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from .plot_points import min_max_points as pts
-
         w = self.steady(fraction) if fraction else slice(None)
         t = 1e3 * self.time[w]
         fig, ax = plt.subplots(4, 2, figsize=(12, 11), sharex=True)
@@ -392,8 +391,8 @@ class CoSimResult:
         md = self.metadata
         fig.suptitle(f"{md.get('model', '')} model, {self.speed / RPM:.0f} rpm, "
                      f"h = {1e6 * float(md.get('time_step', np.nan)):.2f} us")
-        # fixed margins for this 4 x 2 grid at 12 x 11 in: tight_layout measured every
-        # tick label (0.9 s of the figure's 2-3 s here) to find about the same ones
+        # fixed margins for this 4 x 2 grid at 12 x 11 in: tight_layout would measure
+        # every tick label (a large part of the figure's time) to find about the same ones
         fig.subplots_adjust(left=0.07, right=0.95, bottom=0.05, top=0.95, wspace=0.28,
                             hspace=0.12)
         path = Path(path)
@@ -421,7 +420,7 @@ def _write_csv(path: Path, cols: dict[str, np.ndarray]) -> None:
     names = list(cols)
     data = np.column_stack([np.asarray(cols[k], dtype=float) for k in names])
     # np.savetxt's text (fmt "%.12g", "," and "\n"), formatting Python floats row by
-    # row: 2x faster than savetxt on numpy scalars (40,000 x 70 values: 1.45 s there)
+    # row: faster than savetxt, which formats numpy scalars
     row = ",".join(["%.12g"] * data.shape[1]) + "\n" if data.ndim == 2 and data.shape[1] else None
     with open(path, "w") as fh:
         fh.write(",".join(names) + "\n")

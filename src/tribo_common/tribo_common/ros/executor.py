@@ -1,15 +1,15 @@
 """Spinning a node the way that works on these machines, and reporting its failures.
 
 ``rclpy.experimental.EventsExecutor`` gives the lowest latency (about 190 us per
-service round trip between processes), but its blocking ``spin()`` never
-dispatched incoming service requests here (measured: the client's calls all
-timed out), and spinning it from a background thread hangs (docs/design/ros_protocol.md 14.9).
+service round trip between processes), but its blocking ``spin()`` does not
+dispatch incoming service requests (the client's calls time out), and spinning it
+from a background thread hangs (docs/design/ros_protocol.md 14.9).
 ``spin_once`` from the owning thread works, so nodes spin with a loop of it until
 the context shuts down (SIGINT/SIGTERM via rclpy's signal handlers).
 
 Failures: an exception inside a callback must never vanish into rclpy's log (where
-it used to end the node's spinning with a FATAL line and leave its peers waiting
-for a timeout). :class:`FailureReporter` wraps callbacks: the exception is logged
+it ends the node's spinning with a FATAL line and leaves its peers waiting for a
+timeout). :class:`FailureReporter` wraps callbacks: the exception is logged
 and published on :data:`NODE_ERRORS_TOPIC` (``std_msgs/msg/String``, latched) as
 ``"<node>: <what> failed: <ExceptionType>: <message>"``; the master subscribes to
 it and stops with that text instead of "went silent".
@@ -20,8 +20,13 @@ import functools
 import sys
 
 import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
 
-from . import READY_LINE
+from . import READY_LINE, startup
+from .status import READY, StatusPublisher
 
 #: Relative topic name (inside the run's namespace) of the nodes' failure reports.
 NODE_ERRORS_TOPIC = "node_errors"
@@ -29,8 +34,6 @@ NODE_ERRORS_TOPIC = "node_errors"
 
 def node_errors_qos():
     """Reliable, transient local, depth 10: a master that matches late still gets them."""
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -55,8 +58,6 @@ class FailureReporter:
     """
 
     def __init__(self, node):
-        from std_msgs.msg import String
-
         self.node = node
         self._String = String
         self.publisher = node.create_publisher(String, NODE_ERRORS_TOPIC, node_errors_qos())
@@ -95,8 +96,6 @@ class FailureReporter:
 
 def make_executor(context=None):
     """An EventsExecutor for ``context`` (default context if None)."""
-    from rclpy.experimental import EventsExecutor
-
     return EventsExecutor(context=context)
 
 
@@ -134,10 +133,6 @@ def run_node(factory, name: str, args=None, usage: str | None = None) -> int:
     process with one line (:mod:`.startup`, when the node's module called
     ``quiet_start``; else ``KeyboardInterrupt`` is caught here, exit code 130).
     """
-    from rclpy.executors import ExternalShutdownException
-
-    from . import startup
-
     if wants_help(args):
         print(usage or sys.modules[factory.__module__].__doc__ or name)
         return 0
@@ -159,8 +154,6 @@ def run_node(factory, name: str, args=None, usage: str | None = None) -> int:
         print(f"{name}: start-up failed: {describe_exception(exc)}", file=sys.stderr, flush=True)
         rclpy.try_shutdown()
         return 1
-    from .status import READY, StatusPublisher
-
     if getattr(node, "node_status", None) is None:
         node.node_status = StatusPublisher(node)     # latched ~/status: what peers wait on
         node.node_status.publish(READY)

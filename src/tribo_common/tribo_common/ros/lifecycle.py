@@ -22,6 +22,14 @@ import threading
 import time
 from typing import Callable, Optional
 
+import rclpy
+from lifecycle_msgs.srv import ChangeState, GetState
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from std_msgs.msg import String
+
+from .executor import NODE_ERRORS_TOPIC, describe_exception, node_errors_qos
+
 #: Transition labels of ``lifecycle_msgs/msg/Transition`` (rcl_lifecycle's names).
 CONFIGURE, ACTIVATE, DEACTIVATE, CLEANUP, SHUTDOWN = (
     "configure", "activate", "deactivate", "cleanup", "shutdown")
@@ -42,11 +50,6 @@ class LifecycleClient:
 
     def __init__(self, node, target: str,
                  spin_once: Optional[Callable[[float], None]] = None) -> None:
-        from lifecycle_msgs.srv import ChangeState, GetState
-        from std_msgs.msg import String
-
-        from .executor import NODE_ERRORS_TOPIC, node_errors_qos
-
         self.node = node
         self.target = "/" + target.strip("/")
         self._spin_once = spin_once or time.sleep
@@ -132,18 +135,12 @@ class BringUp:
         self.error = ""
         self.done = threading.Event()
         self._stop = threading.Event()
-        # imported here, not in the thread: two threads importing rclpy at once deadlock
-        import lifecycle_msgs.srv  # noqa: F401
-        import rclpy  # noqa: F401
-        from rclpy.executors import SingleThreadedExecutor  # noqa: F401
+        # _run imports nothing (its names are the module's): two threads importing rclpy
+        # at once deadlock
         self._thread = threading.Thread(target=self._run, name="lifecycle-bring-up", daemon=True)
         self._thread.start()
 
     def _run(self) -> None:
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import SingleThreadedExecutor
-
         context = Context()
         try:
             rclpy.init(context=context)
@@ -164,8 +161,6 @@ class BringUp:
                 executor.shutdown()
                 node.destroy_node()
         except Exception as exc:  # noqa: BLE001 - the reason is what the caller reports
-            from .executor import describe_exception
-
             self.error = str(exc) if isinstance(exc, LifecycleError) else describe_exception(exc)
         finally:
             rclpy.try_shutdown(context=context)

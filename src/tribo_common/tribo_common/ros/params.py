@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from typing import Any, Iterable
 
+import yaml
+
 from ..preset import PRESET_ENV, preset_file  # noqa: F401 (PRESET_ENV: the name nodes document)
 
 
@@ -85,8 +87,6 @@ def sections_or_preset(node, sections: Iterable[str]) -> dict[str, Any]:
     the preset; with a parameters file, its sections are used as given (the physics
     packages' validation names any missing field).
     """
-    import yaml
-
     sections = tuple(sections)
     raw = sections_from_node(node, sections)
     if raw:
@@ -99,7 +99,7 @@ def sections_or_preset(node, sections: Iterable[str]) -> dict[str, Any]:
                          f"writes one)")
     data = yaml.safe_load(path.read_text()) or {}
     node.get_logger().info(f"no parameters given: using the preset {path} (use_sim_time on)")
-    from rclpy.parameter import Parameter
+    from rclpy.parameter import Parameter  # rclpy here: the launcher writes parameter files without ROS
 
     # the nodes of a run share the master's simulated clock (what `tribosim params` sets)
     node.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])

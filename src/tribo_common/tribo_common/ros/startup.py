@@ -1,6 +1,6 @@
 """A node process's start: one line, never a traceback, when it cannot or should not go on.
 
-Two things go wrong before a node serves, and both used to end in a Python traceback of
+Two things go wrong before a node serves, and both would end in a Python traceback of
 15-50 lines:
 
 - **a stop signal during start-up.** ``tribosim run`` stops its nodes with SIGINT when
@@ -32,6 +32,11 @@ import signal
 import sys
 from pathlib import Path
 
+from tribo_common.fast_exit import exit_now
+
+# Function-level imports: a node imports this module first, to call quiet_start before
+# its heavy imports, so rclpy and yaml are imported by the functions that use them.
+
 #: Exit code base of a process ended by a signal during start-up (128 + signal number).
 SIGNAL_EXIT_BASE = 128
 
@@ -43,8 +48,6 @@ def _on_signal(signum, _frame):
         if signum == signal.SIGINT:
             raise KeyboardInterrupt
         return                        # SIGTERM: rclpy's handler shuts the context down
-    from tribo_common.fast_exit import exit_now
-
     print(f"{_phase['name']}: stopped during {_phase['doing']} ({signal.Signals(signum).name})",
           file=sys.stderr, flush=True)
     exit_now(SIGNAL_EXIT_BASE + int(signum))

@@ -26,8 +26,12 @@ the result files at the master's ``RESULTS`` line (``tribosim.launcher.run.RESUL
 """
 from __future__ import annotations
 
+import threading
 import time
 
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
@@ -83,12 +87,6 @@ class StatusWatch:
     """
 
     def __init__(self, topics, state: str, on_state=None, domain_id: int | None = None) -> None:
-        import threading
-
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import SingleThreadedExecutor
-
         self.state = state
         self.on_state = on_state
         self.times: dict[str, float] = {}
@@ -147,8 +145,6 @@ class StatusWatch:
         pub.publish(String(data=text))
 
     def close(self) -> None:
-        import rclpy
-
         rclpy.try_shutdown(context=self._context)
         self._thread.join(timeout=2.0)
         self._executor.shutdown()

@@ -37,11 +37,13 @@ from mcap.records import (Attachment, AttachmentIndex, Channel, Chunk, ChunkInde
                           Footer, Header, Message, MessageIndex, Metadata, MetadataIndex,
                           Schema, Statistics, SummaryOffset)
 from mcap.stream_reader import breakup_chunk
+from mcap_ros2._dynamic import generate_dynamic
 
 from . import qos as qos_yaml
 from .flatten import field_names
 from .flatten import is_message as _is_message
 from .summary import BagSummary, TopicSummary
+from .typesupport import message_class
 from .writer import METADATA_FILE
 
 MAGIC = bytes([137, 77, 67, 65, 80, 48, 13, 10])
@@ -75,8 +77,6 @@ def ros2msg_decoder(schema: Schema | None, channel: ChannelInfo):
     schema (named ``pkg/srv/Name_Event``, as rosbag2 names it) is therefore parsed under
     the alias ``pkg/srv/NameEvent``. Decoding depends on the structure only.
     """
-    from mcap_ros2._dynamic import generate_dynamic
-
     if schema is None or schema.encoding != "ros2msg" or channel.message_encoding != "cdr":
         raise BagReadError(f"channel {channel.topic!r}: no ros2msg/cdr decoder (schema encoding "
                            f"{getattr(schema, 'encoding', None)!r}, message encoding "
@@ -354,9 +354,9 @@ class Bag:
         dec = self._decoders.get(channel.id)
         if dec is None:
             if self.decoder == "rclpy":
+                # rclpy only for this decoder: the bag tools read files without ROS
                 from rclpy.serialization import deserialize_message
 
-                from .typesupport import message_class
                 cls = message_class(channel.type_name)
 
                 def dec(b, cls=cls):

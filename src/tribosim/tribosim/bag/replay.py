@@ -20,7 +20,15 @@ import time
 from dataclasses import dataclass, field
 from typing import Iterable, TextIO
 
+import rclpy
+from rclpy.context import Context
+from rclpy.duration import Duration
+from rosgraph_msgs.msg import Clock
+
+from .qos import qos_from_dict
 from .reader import Bag
+from .schema import type_hash
+from .typesupport import message_class
 
 
 @dataclass
@@ -57,8 +65,6 @@ def check_recorded_layout(channel) -> None:
     ValueError
         Names the topic, the type and both hashes.
     """
-    from .schema import type_hash  # its schema module imports rclpy's type support
-
     recorded = channel.type_hash
     if not recorded:
         return
@@ -83,15 +89,6 @@ def replay(bag_path, rate: float = 1.0, topics: Iterable[str] | None = None,
     ValueError
         Unknown topic, bad rate, or subscribers not matched within ``wait_timeout``.
     """
-    # ROS here, not at the top: the bag tools that read files start without rclpy
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.duration import Duration
-    from rosgraph_msgs.msg import Clock
-
-    from .qos import qos_from_dict
-    from .typesupport import message_class
-
     if rate != rate or rate == float("inf"):
         raise ValueError(f"--rate {rate!r}: expected a finite number (<= 0: as fast as possible)")
     bag = Bag(bag_path)

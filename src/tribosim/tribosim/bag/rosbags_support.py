@@ -31,14 +31,14 @@ from __future__ import annotations
 import os
 from typing import Any
 
+from .reader import Bag
+
 
 def _definitions(source: Any) -> list[tuple[str, str]]:
     """(type name, ros2msg definition text) of every channel of ``source``."""
     connections = getattr(source, "connections", None)
     if connections is not None:              # an open rosbags reader
         return [(c.msgtype, c.msgdef.data) for c in connections]
-    from .reader import Bag
-
     bag = Bag(source)
     bag.read_all_records()
     names = {c.type_name for c in bag.channels.values()}
@@ -66,6 +66,7 @@ def rosbags_typestore(source: str | os.PathLike | Any):
     ModuleNotFoundError
         rosbags is not installed.
     """
+    # rosbags is an optional dependency: imported when a type store is asked for
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
     from rosbags.typesys.msg import normalize_msgtype
 

@@ -97,7 +97,7 @@ class BagTable:
         columns, e.g. ``y`` -> ``y[0]``, ``y[1]``, whose legend names the bearing: ``y,
         bearing 0 (motor side)``). Metres, rad/s and m/s are shown in um, rpm and mm/s
         unless ``si``. Returns the columns plotted."""
-        import matplotlib
+        import matplotlib  # here: only what plots pays for matplotlib's import (start-up time)
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 

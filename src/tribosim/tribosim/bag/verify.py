@@ -50,6 +50,7 @@ from .flatten import (TABLE_FIELDS, field_group, field_names, flatten, is_messag
                       type_key)
 from .reader import Bag
 from .service_events import service_calls
+from .typesupport import service_class
 
 EVENT_SUFFIX = "/_service_event"
 
@@ -394,6 +395,7 @@ def ros_service_caller(cls: type, service: str, timeout: float, call_timeout: fl
         The service is not available within ``timeout`` s, or a call gets no answer
         within ``call_timeout`` s.
     """
+    # rclpy only for a live service: verify's comparison runs without ROS (a caller given)
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
@@ -444,8 +446,6 @@ def verify(bag_path, service: str | None = None, event_topic: str | None = None,
         service is not available within ``timeout`` s or a call gets no answer within
         ``call_timeout`` s.
     """
-    from .typesupport import service_class
-
     if not (rtol >= 0 and atol >= 0):
         raise ValueError(f"tolerances rtol = {rtol!r}, atol = {atol!r}: expected >= 0")
     if max_requests is not None and max_requests < 1:

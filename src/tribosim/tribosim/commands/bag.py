@@ -23,6 +23,12 @@ import argparse
 import datetime as _dt
 import json
 import sys
+from pathlib import Path
+
+# Function-level imports: the bag tools (mcap, numpy, matplotlib, rclpy; also through
+# the recorder's names, tribosim.ros.recorder_node, which imports the bag writer) are
+# imported by the actions that use them (``tribosim --help`` imports every command
+# module: tribosim.commands).
 
 
 #: Exit status of an action on a bag that cannot be read to its end (module notes).
@@ -116,8 +122,8 @@ def _utc(ns: int | None) -> str:
 def info_dict(summary) -> dict:
     """The facts ``bag info`` prints, as a JSON-able dict."""
     st = summary.status
-    config = None
     from tribosim.ros.recorder_node import CONFIG_ATTACHMENT, RUN_METADATA
+
     config = summary.attachment_text(CONFIG_ATTACHMENT)
     return {
         "path": str(summary.bag_dir or summary.mcap_path),
@@ -252,8 +258,6 @@ def _export(args) -> int:
 
 
 def _plot(args) -> int:
-    from pathlib import Path
-
     from tribosim.bag import Bag
     from tribosim.bag.table import LOG_TIME, SIM_TIME, topic_table
 

@@ -17,7 +17,15 @@ import argparse
 import math
 import sys
 
+from tribo_common.kernel_start import run_fingerprint
+from tribo_common.numba_cache import is_compiled, mark_compiled
+from tribo_common.units import RPM
+
 from .options import add_config
+
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -48,13 +56,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from tribo_bearing_node.bearing import BearingModel
     from tribo_bearing_node.quasi_static import solve_quasi_static
-
-    from tribo_common.kernel_start import run_fingerprint
-    from tribo_common.numba_cache import is_compiled, mark_compiled
-
-    from tribosim.config import RPM, load_config
-
     from tribo_bearing_node.validity import bounds_of, check_load, check_speed
+    from tribosim.config import load_config
 
     if not math.isfinite(args.speed) or args.speed < 0.0:
         raise ValueError(f"--speed = {args.speed!r}: expected a speed >= 0 rpm")

@@ -31,6 +31,10 @@ from pathlib import Path
 from .options import add_config, add_no_progress, add_pool, add_time_step, progress_enabled
 from .sweep import STUDY_SPEEDS
 
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
+
 
 def configure(parser: argparse.ArgumentParser) -> None:
     add_config(parser, "configuration to start from")

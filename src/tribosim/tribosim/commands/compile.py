@@ -14,12 +14,21 @@ from __future__ import annotations
 
 import argparse
 
+from tribo_common.kernel_start import run_fingerprint
+from tribo_common.numba_cache import mark_compiled
+
 from .options import add_config
+
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
+
+#: The kernel sets, as ``tribosim.kernels.KERNEL_SETS`` (not imported here: it loads the
+#: configuration models; tests/unit/test_kernel_start.py checks that the two agree).
+KERNEL_SETS = ("run", "embedded")
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    from tribosim.kernels import KERNEL_SETS
-
     add_config(parser)
     parser.add_argument("--set", dest="sets", action="append", choices=KERNEL_SETS,
                         default=None,
@@ -30,11 +39,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tribo_common.kernel_start import run_fingerprint
-    from tribo_common.numba_cache import mark_compiled
-
     from tribosim.config import load_config
-    from tribosim.kernels import KERNEL_SETS, ensure_kernels
+    from tribosim.kernels import ensure_kernels
 
     cfg = load_config(args.config)
     sets = tuple(args.sets or KERNEL_SETS)

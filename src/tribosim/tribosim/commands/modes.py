@@ -17,7 +17,13 @@ import argparse
 import math
 from pathlib import Path
 
+from tribo_common.units import RPM
+
 from .options import add_config
+
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -44,9 +50,8 @@ def run(args: argparse.Namespace) -> int:
     from shaft_dynamics_node.assembly import ShaftModel
     from shaft_dynamics_node.campbell import plot_campbell
 
-    from ..composition.campbell import campbell_diagram, modes_at_speed
-
-    from tribosim.config import RPM, load_config
+    from tribosim.composition.campbell import campbell_diagram, modes_at_speed
+    from tribosim.config import load_config
 
     cfg = load_config(args.config)
     raw = cfg.raw

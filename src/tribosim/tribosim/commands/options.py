@@ -7,7 +7,11 @@ Imports nothing heavy (``tribosim --help`` builds every command's parser).
 from __future__ import annotations
 
 import argparse
+import re
 import sys
+
+# Function-level imports: the configuration models (pydantic) are imported when a
+# command runs (``tribosim --help`` builds every command's parser).
 
 
 def add_config(parser: argparse.ArgumentParser,
@@ -85,8 +89,6 @@ def option_errors(text: str, options: dict[str, tuple[str, object, str, float]])
     >>> option_errors("a.b = 2: expected b in (0, 1)", {"a.b": ("--b", 2, "", 1.0)})
     '--b = 2: expected b in (0, 1) (a.b)'
     """
-    import re
-
     words = {"greater than or equal to": ">=", "greater than": ">",
              "less than or equal to": "<=", "less than": "<"}
     bound = re.compile(r"Input should be (greater than or equal to|greater than|"

@@ -16,6 +16,10 @@ import argparse
 from pathlib import Path
 
 from .options import add_config, add_operating_point, config_with_overrides
+from .run import check_steps
+
+# Function-level imports: yaml and the parameter-file writer are imported when the
+# command runs (``tribosim --help`` imports every command module: tribosim.commands).
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -29,8 +33,6 @@ def params_text(args: argparse.Namespace) -> str:
     """The YAML document for ``args`` (validated like ``tribosim run``)."""
     import yaml
     from tribo_common.ros.params import params_document
-
-    from tribosim.commands.run import check_steps
 
     cfg = config_with_overrides(args)
     check_steps(cfg.simulation)

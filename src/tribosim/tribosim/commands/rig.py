@@ -26,8 +26,16 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+from pathlib import Path
+
+from tribo_common.ros.realtime import RealtimeOptions
 
 from .options import add_config
+
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
 
 
 def _list(text: str, convert, name: str) -> list:
@@ -104,9 +112,6 @@ def points_of(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    import os
-    from pathlib import Path
-
     import yaml
 
     from tribosim.config import load_config
@@ -119,8 +124,6 @@ def run(args: argparse.Namespace) -> int:
     if args.service and (args.fifo or args.node_cpus):
         raise ValueError("--fifo, --node-cpus: only for the rig's own node (set realtime.* "
                          "on a running node yourself)")
-    from tribo_common.ros.realtime import RealtimeOptions
-
     rt = {"fifo_priority": int(args.fifo), "cpus": str(args.node_cpus)}
     RealtimeOptions.from_mapping(rt)                     # names a bad value now
     if args.orbit:

@@ -15,10 +15,23 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import inspect
 import math
+import os
+import sys
+import threading
 from pathlib import Path
 
+from tribo_common.units import RPM
+from tribosim.cli import request_fast_exit
+from tribosim.launcher.nodes import parse_nodes
+from tribosim.launcher.side_process import SideProcess, join_quietly
+
 from .options import add_config, add_operating_point, add_time_step, config_with_overrides
+
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
 
 
 #: Defaults of the ROS transport's time-outs, s.
@@ -120,7 +133,6 @@ def check_options(args: argparse.Namespace) -> None:
         raise ValueError(f"--bag = {bag!r}: expected a bag name, or the path of the bag "
                          f"folder to create")
     if transport == "ros":
-        from tribosim.launcher.nodes import parse_nodes
         from tribosim.launcher.run import check_namespace
 
         roles = parse_nodes(getattr(args, "nodes", None), not getattr(args, "no_record", False))
@@ -153,7 +165,6 @@ def run(args: argparse.Namespace) -> int:
     check_steps(cfg.simulation)
     if args.transport == "ros":
         return _run_ros(cfg, args)
-    from tribosim.config import RPM
     from tribosim.cosim import CoSimulation
     from tribosim.kernels import ensure_kernels
 
@@ -194,9 +205,6 @@ def _warn_dry_exchange(cfg) -> None:
 
 
 def _run_ros(cfg, args: argparse.Namespace) -> int:
-    import inspect
-    import sys
-
     try:
         from tribosim.launcher.run import run_ros
     except ImportError as exc:
@@ -208,8 +216,6 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
         return int(run_ros(args) or 0)
     print(f"ROS co-simulation: exchange with the bearing every {cfg.simulation.exchange_every} "
           f"steps (simulation.exchange_every / --exchange-every)", flush=True)
-    from tribosim.launcher.nodes import parse_nodes
-
     record = not args.no_record
     written: list = []      # the run's CoSimResult, once its files are written
 
@@ -230,8 +236,6 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
                      roller_topic=args.roller_topic, while_running=prepare_result_files)
     # nodes stopped, files written, the status watch's ROS context shut down: nothing
     # is left for the interpreter's finalisation (tribosim.cli.request_fast_exit)
-    from tribosim.cli import request_fast_exit
-
     request_fast_exit()
     if result.returncode != 0:
         if written:         # the master succeeded but another node failed at the end
@@ -257,18 +261,15 @@ def _run_ros(cfg, args: argparse.Namespace) -> int:
 
 def prepare_result_files() -> None:
     """Import what :func:`_write_results` needs (the result type, matplotlib with its
-    Agg backend and pyplot: 0.5-0.7 s here) while a ROS run steps and the launcher only
-    waits, instead of after the master, where the result files are the run's tail.
+    Agg backend and pyplot: a large part of a second) while a ROS run steps and the
+    launcher only waits, instead of after the master, where the result files are the
+    run's tail.
 
     The calling thread first lowers its own priority (Linux: nice 19 for this thread
-    only), so the import takes the CPU the nodes leave idle: at normal priority it
-    slowed the stepping by 0.15-1.7 s in five alternated pairs, niced by nothing
-    measurable (docs/design/communication_step.md 16.8). A failed import is left to
-    the result files to report.
+    only), so the import takes only the CPU the nodes leave idle: at normal priority it
+    competes with them and slows the stepping (docs/design/communication_step.md 16.8).
+    A failed import is left to the result files to report.
     """
-    import os
-    import threading
-
     try:
         os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)
     except (AttributeError, OSError):       # not Linux: the import at normal priority
@@ -309,13 +310,11 @@ def _write_results(res, run_dir: Path, steady_fraction: float, npz: bool = True)
     On an OSError (disk full, permission) the files this call created are removed --
     a partial CSV is worse than none -- and the error propagates (the CLI names the path).
     """
-    from tribosim.launcher.side_process import SideProcess, join_quietly
-
     run_dir.mkdir(parents=True, exist_ok=True)
     before = {f: (run_dir / f).exists() for f in RESULT_FILES}
     try:
-        # the CSVs (0.7 s of Python formatting) in a forked child, beside the figure
-        # (1.2 s with matplotlib's import): both hold the GIL, so not threads
+        # the CSVs (Python formatting) in a forked child, beside the figure (matplotlib):
+        # both hold the GIL, so not threads
         csv = SideProcess(lambda: res.to_csv(run_dir / "timeseries.csv"))
         try:
             if npz:

@@ -30,8 +30,14 @@ import math
 import time
 from pathlib import Path
 
+from tribo_common.units import RPM
+
 from .options import (add_config, add_no_progress, add_pool, add_time_step, option_errors,
                       progress_enabled)
+
+# Function-level imports: the configuration models, numpy, numba, the sweep and ROS are
+# imported by the functions that run the command (``tribosim --help`` imports every
+# command module: tribosim.commands).
 
 # the study's grid (tribosim.sweep.grid.STUDY_SPEEDS / STUDY_REFINE; not imported here
 # so that ``tribosim --help`` does not load numpy and the configuration models)
@@ -99,8 +105,6 @@ def _models(text: str) -> tuple[str, ...]:
 
 def _check_options(args: argparse.Namespace) -> None:
     """Validate the numeric options before any point runs (names option and value)."""
-    import math
-
     for name in ("tolerance", "min_window", "max_time", "time_step"):
         v = getattr(args, name, None)
         if v is not None and not (math.isfinite(v) and v > 0.0):
@@ -134,8 +138,6 @@ def _settings(args: argparse.Namespace):
 def check_speeds(cfg, speeds) -> None:
     """Every speed of the grid is one the configuration admits (the motor's range):
     checked before any point runs, named as ``--speeds`` in rpm."""
-    from tribosim.config import RPM
-
     for w in speeds:
         try:
             cfg.with_overrides(speed=float(w))
@@ -145,7 +147,7 @@ def check_speeds(cfg, speeds) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tribosim.config import RPM, load_config
+    from tribosim.config import load_config
     from tribosim.sweep.grid import sweep_speeds
     from tribosim.sweep.point import SweepPoint, check_time_cap
     from tribosim.sweep.backends import check_scheduler
@@ -212,10 +214,8 @@ def _assemble(cfg, results, settings, args, workers, wall):
 
 def _run_study(cfg, models, speeds, settings, workers, args) -> int:
     """``--vary``: the sweep per value of the varied fields (module notes)."""
-    from tribosim.config import RPM
-    from tribosim.sweep.point import SweepPoint
+    from tribosim.sweep.point import SweepPoint, check_time_cap
     from tribosim.sweep.runner import PointPool
-    from tribosim.sweep.point import check_time_cap
     from tribosim.sweep.study import VarySpec, run_study, study_grid, with_fields
 
     if args.transport != "embedded":
@@ -256,7 +256,6 @@ def _resolve(cfg, results, models, settings, workers, args, base_dir, out, info)
     """Extra points around the unrefined acceleration peaks (``--resolve-resonance``)."""
     import numpy as np
 
-    from tribosim.config import RPM
     from tribosim.sweep.point import SweepPoint
     from tribosim.sweep.resonance import refinement_speeds
     from tribosim.sweep.result import SweepResult
@@ -322,8 +321,6 @@ def write_outputs(res, out: Path) -> list[Path]:
 
 
 def _print_summary(res, wall: float, files) -> None:
-    from tribosim.config import RPM
-
     pts = res.points
     steps = sum(p.steps for p in pts)
     steady = sum(p.steady for p in pts)

@@ -46,7 +46,7 @@ lubricant:
   dynamic_viscosity: 0.08        # eta_0 at inlet, Pa s
   pressure_viscosity: 2.1e-8     # alpha, 1/Pa
   density: 833.8                 # inlet density, kg/m3 (the study's); nu = eta_0/rho = 95.9 mm2/s for kappa of ISO 281
-  # Film corrections (issue 16; docs/design/film_corrections.md). The study is isothermal
+  # Film corrections (docs/design/film_corrections.md). The study is isothermal
   # and fully flooded, so these defaults reproduce it; the thermal properties below are
   # NOT the study's (it gives none): assumed values typical of a mineral oil of this
   # viscosity class near its operating temperature, used only when a correction is on.

@@ -13,7 +13,9 @@ arguments first, in an ``OpaqueFunction``) passes them to ``launch_ros.actions.N
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable, Optional
 
 @dataclass(frozen=True)
@@ -89,6 +91,8 @@ def _recorder(run: RunSettings) -> dict:
 
 
 def _recorder_args(run: RunSettings) -> list:
+    # here: the recorder's module imports the bag writer (mcap), which `tribosim --help`
+    # (through tribosim.commands.run) must not load
     from tribosim.ros.recorder_node import ROLLER_STATES_TOPIC
 
     config = ["--config", run.config_file] if run.config_file else []
@@ -218,8 +222,6 @@ def dds_profiles_file():
     0.03 s instead of about 1 s; 20 initial participant announcements 50 ms apart, so a
     participant started among busy ones is discovered at once;
     ``docs/design/ros_protocol.md`` 14.3)."""
-    from pathlib import Path
-
     return Path(__file__).resolve().parents[1] / "data" / "fastdds_profiles.xml"
 
 
@@ -232,8 +234,6 @@ def dds_environment(environ: Optional[dict] = None) -> dict[str, str]:
     >>> sorted(dds_environment({}))
     ['FASTRTPS_DEFAULT_PROFILES_FILE']
     """
-    import os
-
     environ = os.environ if environ is None else environ
     if any(environ.get(v) for v in DDS_PROFILE_VARIABLES):
         return {}

@@ -10,6 +10,7 @@ is only logged: readiness comes over ROS, from the node's latched ``~/status``
 """
 from __future__ import annotations
 
+import ctypes
 import os
 import signal
 import subprocess
@@ -41,8 +42,6 @@ def die_with_parent(sig: int = signal.SIGTERM) -> None:
 
     The setting survives ``execve`` (the ROS wheels' bootstrap re-executes Python once).
     """
-    import ctypes
-
     PR_SET_PDEATHSIG = 1
     ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(sig))
 

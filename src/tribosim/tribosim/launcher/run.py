@@ -28,10 +28,12 @@ from __future__ import annotations
 
 import datetime as _dt
 import os
+import re
 import signal
 import sys
 import time
 import uuid
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Optional, Sequence
@@ -39,6 +41,7 @@ from typing import Any, Callable, Optional, Sequence
 import yaml
 from tribo_common.kernel_start import STATE_PREFIX
 from tribo_common.ros import READY_LINE, RESULTS_LINE, STEP0_LINE
+from tribo_common.ros.params import params_document
 
 from ..config import RPM, Config
 from ..kernels import ensure_kernels
@@ -46,6 +49,10 @@ from .nodes import (NODES, RunSettings, argument_text, dds_environment, local_se
                     parameter_args, parse_nodes, run_roles)
 from .processes import EXIT_NODE_EXITED, NodeProcess, executable, exit_text
 from .side_process import SideProcess, join_quietly
+
+# Function-level imports: the lifecycle bring-up, the status watch and the remote
+# master's follower (rclpy) are imported where a ROS run uses them; the embedded run, the sweep and the rig import
+# this module for its files and checks without loading ROS.
 
 #: Where runs land, relative to the current directory.
 BAGS_DIR = Path("bags")
@@ -109,8 +116,6 @@ def check_namespace(namespace: str) -> str:
     ...
     ValueError: --namespace = 'tribosim': expected an absolute ROS namespace such as ...
     """
-    import re
-
     if not re.fullmatch(r"(/[A-Za-z_][A-Za-z0-9_]*)+", str(namespace)):
         raise ValueError(f"--namespace = {namespace!r}: expected an absolute ROS namespace such "
                          f"as /tribosim_0a1b2c3d (segments of letters, digits and _, not "
@@ -208,8 +213,6 @@ def default_run_name(config: Config) -> str:
 
 def write_run_files(config: Config, run_dir: Path) -> tuple[Path, Path]:
     """The effective configuration and the ros__parameters document of a run."""
-    from tribo_common.ros.params import params_document
-
     run_dir.mkdir(parents=True, exist_ok=True)
     raw: dict[str, Any] = dict(config.raw)
     raw["simulation"] = config.simulation.model_dump()
@@ -351,7 +354,7 @@ def run_ros(config: Config, run_name: Optional[str] = None, record: bool = True,
                                       startup_timeout), flush=True)
         if master is not None:
             # the result files are written from the master's RESULTS line on, while it
-            # shuts down (0.4-0.6 s here); if it then exits with an error, the caller
+            # shuts down; if it then exits with an error, the caller
             # removes them (the run failed)
             rc, message, cause = _supervise(
                 master, procs, first_step,
@@ -534,10 +537,8 @@ def _stop_all(procs: list[NodeProcess], master: Optional[NodeProcess],
 
 def _stop_together(procs: list[NodeProcess], dead=()) -> dict:
     """Stop ``procs`` at the same time (each shuts down on its own: one after the
-    other took 1-1.5 s of a run's tear-down here, measured); those named in ``dead``
+    other, their shutdown times would add up on the run's tear-down); those named in ``dead``
     with the grace :data:`DEAD_PEER_GRACE`."""
-    from concurrent.futures import ThreadPoolExecutor
-
     def stop(p: NodeProcess):
         return p.stop(DEAD_PEER_GRACE) if p.name in dead else p.stop()
 

@@ -6,6 +6,8 @@ import math
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
+
 
 def _ms(x) -> str:
     return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x * 1e3:.3f}"
@@ -71,8 +73,6 @@ def write_timings(path: Path, records) -> None:
     """Every session's per-slot times (s from its start) and costs, ``.npz``: ``sent_k``,
     ``answered_k``, ``send_cost_k``, ``take_cost_k`` and ``period_k``, ``depth_k`` for
     session k (NaN: held back, or no answer)."""
-    import numpy as np
-
     arrays = {}
     for k, r in enumerate(records):
         arrays.update({f"sent_{k}": r.sent, f"answered_{k}": r.answered,
@@ -85,11 +85,10 @@ def write_timings(path: Path, records) -> None:
 def histogram(path: Path, records, summaries: Sequence[dict]) -> None:
     """Round-trip histograms of every session (log round trip, log count), each with its
     deadline."""
-    import matplotlib
+    import matplotlib  # here: only what plots pays for matplotlib's import (start-up time)
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
     every = [((r.answered - r.sent) * 1e3) for r in records]

@@ -40,7 +40,10 @@ from typing import Any, Optional
 
 import numpy as np
 
+from shaft_dynamics_node.exchange import X_F, X_Q, X_V, kernel_extrapolate
 from tribo_common.simulation import MAX_EXCHANGE_DELAY
+from tribosim.bag import Bag, service_exchanges
+from tribosim.bag.verify import find_event_topic
 
 #: Largest pipelining depth: the co-simulation's ``simulation.exchange_delay`` bound, one
 #: limit on the requests outstanding for every client of the service.
@@ -181,9 +184,6 @@ def trajectory_from_bag(path) -> Trajectory:
     Raises ValueError when the bag holds no exchange with contents, or an exchange
     whose answer was not OK (a rig would not replay a failed run).
     """
-    from tribosim.bag import Bag, service_exchanges
-    from tribosim.bag.verify import find_event_topic
-
     bag = Bag(path)
     topic = find_event_topic(bag)
     exchanges = [e for e in service_exchanges(bag, topic) if e.response is not None]
@@ -247,8 +247,6 @@ class Extrapolator:
     """
 
     def __init__(self, n_bearings: int) -> None:
-        from shaft_dynamics_node.exchange import X_F, X_Q, X_V, kernel_extrapolate
-
         m = 2 * n_bearings
         self._kernel = kernel_extrapolate
         self._rows = (X_F, X_Q, X_V)

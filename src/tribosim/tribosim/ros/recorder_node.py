@@ -67,10 +67,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
+import yaml
 from tribo_common.fast_exit import console_entry
 from tribo_common.kernel_start import STATE_PREFIX
 from tribo_common.ros import READY_LINE
-from tribosim.bag.writer import OUTCOME_METADATA
+from tribosim.bag.qos import adapted_request, qos_to_dict
+from tribosim.bag.schema import normalize_type_name
+from tribosim.bag.typesupport import message_class
+from tribosim.bag.writer import OUTCOME_METADATA, BagWriter
+
+# Function-level imports: the launcher and ``tribosim bag`` import this module for its
+# names (topics, attachment, records) without ROS, and :func:`main` installs its signal
+# handlers before rclpy's import; so rclpy, the message packages and the status topic
+# (tribo_common.ros.status) are imported by the functions that use them.
 
 #: (topic, type) recorded by default, and waited for: every topic of a ROS run.
 DEFAULT_TOPICS: list[tuple[str, str]] = [
@@ -119,8 +128,6 @@ class TopicSpec:
         >>> TopicSpec.parse("/clock:rosgraph_msgs/msg/Clock")
         TopicSpec(name='/clock', type_name='rosgraph_msgs/msg/Clock', required=True)
         """
-        from tribosim.bag.schema import normalize_type_name
-
         name, sep, type_name = text.partition(":")
         if not sep or not name.startswith("/") or not type_name:
             raise ValueError(f"--topic {text!r}: expected NAME:TYPE, e.g. /clock:rosgraph_msgs/msg/Clock")
@@ -200,8 +207,6 @@ class Recorder:
         from std_msgs.msg import String
 
         from tribo_common.ros.status import WAITING, StatusPublisher
-        from tribosim.bag.typesupport import message_class
-        from tribosim.bag.writer import BagWriter
 
         names = [t.name for t in topics]
         if len(set(names)) != len(names):
@@ -252,8 +257,6 @@ class Recorder:
 
     # -- subscriptions ------------------------------------------------------------------
     def _subscribe(self, topic: str, qos) -> None:
-        from tribosim.bag.qos import adapted_request
-
         if qos is None:
             qos = adapted_request([], self.depth)
         old = self.subs.pop(topic, None)
@@ -317,8 +320,6 @@ class Recorder:
     # -- graph polling ---------------------------------------------------------------------
     def poll_graph(self, readiness: bool = True) -> None:
         """Collect offered QoS, adapt subscription QoS, detect readiness (if asked)."""
-        from tribosim.bag.qos import adapted_request, qos_to_dict
-
         for topic in self.topics:
             infos = self.node.get_publishers_info_by_topic(topic)
             for info in infos:
@@ -429,8 +430,6 @@ class Recorder:
 def exchange_every_of(config_path) -> int:
     """``simulation.exchange_every`` of a run's configuration file (1 when absent):
     the communication step K, stored in the bag's ``tribosim.run`` metadata."""
-    import yaml
-
     raw = yaml.safe_load(Path(config_path).read_text()) or {}
     sim = raw.get("simulation") if isinstance(raw, dict) else None
     return int(sim.get("exchange_every", 1)) if isinstance(sim, dict) else 1

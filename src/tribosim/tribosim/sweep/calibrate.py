@@ -38,6 +38,8 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
+import yaml
+from scipy.optimize import least_squares, minimize_scalar
 
 from ..config import RPM
 from .headline import HEADLINE_UNITS, check_keys, headline_figures, required_points
@@ -108,8 +110,6 @@ def load_targets(path: str | Path, only: Sequence[str] | None = None) -> list[Ta
     only : sequence of str, optional
         Keep only these targets (each must be in the file), in the file's order.
     """
-    import yaml
-
     path = Path(path)
     data = yaml.safe_load(path.read_text())
     if not isinstance(data, dict) or not isinstance(data.get("targets"), dict) \
@@ -231,8 +231,6 @@ class CalibrationResult:
     def write_config(self, raw: dict[str, Any], path: str | Path,
                      source: str | None = None) -> Path:
         """The configuration ``raw`` with the fitted values, as YAML with a header."""
-        import yaml
-
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         fitted = with_fields(raw, self.fitted)
@@ -359,16 +357,12 @@ def calibrate(raw: dict[str, Any], targets: Sequence[Target], parameters: Sequen
     ev = Evaluator(raw, parameters, targets, points, settings, pool, progress, base_dir)
     t0 = _time.perf_counter()
     if len(parameters) == 1:
-        from scipy.optimize import minimize_scalar
-
         sol = minimize_scalar(lambda x: float(np.sum(ev.residuals(ev.figures([[x]])[0]) ** 2)),
                               bounds=(0.0, 1.0), method="bounded",
                               options={"xatol": xtol})
         u = np.array([float(sol.x)])
         method = "minimize_scalar (bounded)"
     else:
-        from scipy.optimize import least_squares
-
         def jac(x: np.ndarray) -> np.ndarray:
             base = ev.residuals(ev.figures([x])[0])
             cols, us = [], []

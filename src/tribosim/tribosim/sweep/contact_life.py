@@ -25,6 +25,10 @@ from typing import Any
 
 import numpy as np
 
+# Function-level imports: the bearing and shaft packages' kernel modules (numba) and
+# scipy are imported by the functions that evaluate a window, so that the sweep's
+# parent process, which imports the point and settings types, loads neither.
+
 #: Envelope values added by this module: (name, unit, description), CSV order.
 CONTACT_LIFE_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("contact_pressure_inner_max", "Pa",

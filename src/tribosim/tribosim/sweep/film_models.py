@@ -1,4 +1,4 @@
-"""Film-model comparison of a sweep: isothermal vs thermal vs starved, lubricated (issue 16).
+"""Film-model comparison of a sweep: isothermal vs thermal vs starved, lubricated.
 
 ``tribosim sweep --compare-film-models`` (used by ``make sweep``) runs, for every film
 model of :data:`FILM_MODELS`, the lubricated co-simulation at :data:`COMPARE_RPM`
@@ -220,7 +220,7 @@ def write_film_models(cmp: FilmModelComparison, out: Path, report: Path | None) 
     out = Path(out)
     files = [cmp.to_csv(out / "film_models.csv")]
     fig = cmp.plot(out / "film_models.png")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # as in FilmModelComparison.plot
     plt.close(fig)
     files.append(out / "film_models.png")
     if report is not None and Path(report).exists():

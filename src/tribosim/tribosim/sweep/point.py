@@ -10,8 +10,8 @@ every chunk; after each chunk the steady-state criterion (:mod:`.steady_state`) 
 point costs only the steps it needs, and the buffers hold exactly the analysis
 window when it stops. (``CoSimDriver.run_fused`` always starts from the initial
 state and runs a fixed duration; its continuation, ``run(..., initialize=False)``,
-is the per-step Python path, about 4x slower (16-18k vs 63-76k steps/s measured at
-12,500 rpm): hence the chunk loop here. The
+is the per-step Python path, slower than the fused loop
+(benchmarks/RESULTS.md): hence the chunk loop here. The
 steps are the same as ``CoSimulation.run``'s: tested bit for bit.)
 
 ROS transport (:func:`run_point_ros`): one ``tribosim.launcher.run.run_ros`` per point
@@ -39,6 +39,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from tribo_common.validation import format_validation_error
 
 from tribo_common.bearing_exchange import RollerTable
+from tribo_common.excitation.excitation_model import Excitation
 
 from ..config import RPM, Config, as_config
 from .envelope import mesh_period, window_steps
@@ -46,6 +47,10 @@ from .grid import rpm_label
 from .signals import (CRITERION_SIGNALS, monitored_envelopes, not_converged_steps,
                       window_envelopes)
 from .steady_state import SteadyStateCriterion, SteadyStateMonitor
+
+# Function-level imports: the models (the shaft, the bearing and the fused loop: numba
+# kernels) and the ROS launcher are imported by the functions that run a point, so that
+# the sweep's parent process (the point and settings types, the report) loads neither.
 
 MODELS = ("dry", "lubricated")
 
@@ -312,10 +317,10 @@ def run_point_embedded(config: Config | dict[str, Any], point: SweepPoint,
         Directory of the configuration file (for a tabulated excitation; default the
         Config's).
     """
-    from tribo_common.excitation.excitation_model import Excitation
     from shaft_dynamics_node.cosim_driver import CoSimDriver
-    from ..composition.fused_loop import FusedLoop
     from tribo_bearing_node.bearing import BearingModel
+
+    from ..composition.fused_loop import FusedLoop
 
     t0 = _time.perf_counter()
     settings = settings or PointSettings()

@@ -27,8 +27,9 @@ from typing import Any, Sequence
 import numpy as np
 
 from shaft_dynamics_node.campbell import Crossing
+from tribo_common.excitation.excitation_model import Excitation
 
-from ..config import RPM
+from ..config import RPM, as_config
 
 
 def parabolic_peak(x: Sequence[float], y: Sequence[float]) -> tuple[float, float]:
@@ -204,7 +205,7 @@ def campbell_prediction(raw: dict[str, Any], model: str, speed_range: tuple[floa
     computation: ``{"crossings": [Crossing], "speed": [rad/s], "frequency": [[Hz per
     mode] per speed], "kind": [[str per mode] per speed]}`` (the order maps draw the
     bending modes' lines)."""
-    from ..composition.campbell import campbell_diagram
+    from ..composition.campbell import campbell_diagram  # the bearing model's kernels (numba)
 
     lo, hi = speed_range
     grid = np.arange(lo, hi + 0.5 * step, step)
@@ -225,10 +226,6 @@ def excitation_orders(raw: dict[str, Any]) -> tuple[float, ...]:
     Uses the excitation model of ``tribo_common.excitation`` (its mesh and ripple
     frequencies at 1 rev/s).
     """
-    from tribo_common.excitation.excitation_model import Excitation
-
-    from ..config import as_config
-
     exc = Excitation.from_parameters(as_config(raw).excitation, speed=2.0 * math.pi)
     orders = []
     if exc.mesh_frequency:

@@ -13,8 +13,7 @@ to finish are short ones and the load stays balanced.
 Workers run single-threaded BLAS/OpenMP (``OPENBLAS_NUM_THREADS`` etc. = 1 in their
 environment, unless set by the user): the points are already parallel, and a
 multi-threaded BLAS in every worker oversubscribes the cores during each point's
-set-up (dense factorisations of the integrator and the static solve). Measured on
-the 2-core machine, full study sweep with 2 workers: 25.1 s -> 21.2 s.
+set-up (dense factorisations of the integrator and the static solve).
 
 ROS transport: each point is one ``run_ros`` (:func:`.point.run_point_ros`); with
 several workers each worker runs its nodes in its own ROS domain

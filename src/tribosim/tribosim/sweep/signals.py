@@ -151,6 +151,7 @@ def elastic_bearing_stiffness(roller_kin: np.ndarray, speed: float, bearing_mode
     -------
     ndarray (m, 2)
     """
+    # the bearing's kernels (numba) only here: the sweep's parent imports this module
     from tribo_bearing_node.race_force import OUT_LENGTH, evaluate_bearing
 
     kin = np.asarray(roller_kin, dtype=float)

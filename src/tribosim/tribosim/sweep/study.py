@@ -25,6 +25,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from tribo_bearing_node.rating_life import default_dynamic_load_rating, default_fatigue_load_limit
+
+from ..config import as_config
+from .figures import pyplot, save_figure
 from .headline import HEADLINE_FIELDS, SCALAR_KEYS, headline_figures, write_headline
 from .point import PointResult, PointSettings, SweepPoint
 from .resonance import excitation_orders
@@ -156,8 +160,6 @@ class VarySpec:
 # ------------------------------------------------------------------------------ results
 def run_metadata(raw: dict[str, Any], settings: PointSettings, **extra: Any) -> dict[str, Any]:
     """The run description a :class:`SweepResult` carries (SI; see ``SweepResult``)."""
-    from ..config import as_config
-
     cfg = as_config(raw)
     bp, sim = cfg.bearing, cfg.simulation
     meta = {"date": _dt.datetime.now().isoformat(timespec="seconds"),
@@ -186,9 +188,6 @@ def run_metadata(raw: dict[str, Any], settings: PointSettings, **extra: Any) -> 
 
 def _life_metadata(bp) -> dict[str, Any]:
     """The rating-life inputs of a run (N, 1, m^2/s): C_r, C_u as used, e_C, a_1's S, nu."""
-    from tribo_bearing_node.rating_life import (default_dynamic_load_rating,
-                                                default_fatigue_load_limit)
-
     life = bp.bearing.life
     return {"dynamic_load_rating_n": life.dynamic_load_rating or default_dynamic_load_rating(bp),
             "fatigue_load_limit_n": life.fatigue_load_limit or default_fatigue_load_limit(bp),
@@ -262,8 +261,6 @@ class StudyResult:
     def plot(self, out: str | Path) -> list[Path]:
         """One PNG per scalar figure against the first varied field (a line per
         combination of the others); figures undefined at every value are skipped."""
-        from .figures import pyplot, save_figure
-
         plt = pyplot()
         out = Path(out)
         files = []

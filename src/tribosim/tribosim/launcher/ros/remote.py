@@ -53,6 +53,8 @@ class RemoteMasterFollower:
         master that disappears without an outcome fails the run after ``timeout`` s; a
         local node that exits first fails it at once. (rc, message).
         """
+        # here: the master's node module installs its start-up signal handlers on import
+        # (quiet_start), which the launcher must not get
         from shaft_dynamics_node.ros.shaft_dynamics import EXIT_PEER_ERROR, EXIT_PEER_TIMEOUT
 
         namespace, node = self.namespace, self.node

@@ -28,8 +28,24 @@ from pathlib import Path
 from typing import Optional
 
 import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from tribo_interfaces.srv import ComputeBearingForces
 
+from tribo_bearing_node.rig import STATUS_NAME
 from tribo_common.cpu_time import own_cpu, process_cpu
+from tribo_common.ros import realtime as rt_options
+from tribo_common.ros.lifecycle import (ACTIVATE, CLEANUP, CONFIGURE, DEACTIVATE, SHUTDOWN,
+                                        LifecycleClient)
+from tribosim.config import DEFAULT_CONFIG, load_config
+from tribosim.launcher.nodes import dds_environment
+from tribosim.launcher.processes import NodeProcess, executable
+from tribosim.launcher.run import write_run_files
 
 from ..session import Extrapolator, RigPoint, SessionRecord, Trajectory
 
@@ -43,12 +59,8 @@ class RigClient:
     """The rig's rclpy node, its service client and the wait set of the paced loop."""
 
     def __init__(self, service: str) -> None:
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-        from tribo_interfaces.srv import ComputeBearingForces
-
+        # here, not at the top: importing the bearing node's module installs its start-up
+        # signal handlers (quiet_start)
         from tribo_bearing_node.ros.bearing_service import CLIENT_QOS
 
         self.context = Context()
@@ -82,14 +94,10 @@ class RigClient:
             raise ValueError(f"--service {self.service!r}: no server within {timeout:g} s")
 
     def listen_to_diagnostics(self, topic: str) -> None:
-        from diagnostic_msgs.msg import DiagnosticArray
-
         self.node.create_subscription(DiagnosticArray, topic, self.diagnostics.append, 10)
 
     def node_timing(self, hardware_id: str, requests: int, timeout: float = 5.0) -> dict:
         """The node's own rig timing (its /diagnostics) once it covers ``requests``."""
-        from tribo_bearing_node.rig import STATUS_NAME
-
         def latest() -> dict:
             for arr in reversed(self.diagnostics):
                 for st in arr.status:
@@ -233,8 +241,6 @@ class RigClient:
         return rec
 
     def close(self) -> None:
-        import rclpy
-
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
@@ -260,11 +266,6 @@ class RigBearingNode:
 
     def __init__(self, config_file: Path, work: Path, model: str,
                  realtime: Optional[dict] = None) -> None:
-        from tribosim.config import load_config
-        from tribosim.launcher.nodes import dds_environment
-        from tribosim.launcher.processes import NodeProcess, executable
-        from tribosim.launcher.run import write_run_files
-
         self.namespace = f"/tribosim_rig_{uuid.uuid4().hex[:8]}"
         self.fqn = f"{self.namespace}/{self.NODE}"
         self.service = f"{self.namespace}/{self.SERVICE}"
@@ -294,10 +295,6 @@ class RigBearingNode:
 
     def attach(self, rig: RigClient, timeout: float = 300.0) -> None:
         """The lifecycle and parameter clients on the rig's node."""
-        from rcl_interfaces.srv import SetParameters
-
-        from tribo_common.ros.lifecycle import LifecycleClient
-
         self.lifecycle = LifecycleClient(rig.node, self.fqn, rig.spin_once)
         self._set_params = rig.node.create_client(SetParameters, f"{self.fqn}/set_parameters")
         self._rig = rig
@@ -306,9 +303,6 @@ class RigBearingNode:
                              f"log: {self.proc.tail(10)}")
 
     def set_parameters(self, values: dict) -> None:
-        from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-        from rcl_interfaces.srv import SetParameters
-
         params = []
         for name, value in values.items():
             if isinstance(value, bool):
@@ -333,8 +327,6 @@ class RigBearingNode:
         """From any state: set ``rig.period`` (and ``parameters``: ``{name: value}`` of
         the node, e.g. ``realtime.fifo_priority``, ``introspection``), then configure (a new
         configure starts the node's rig timing afresh). Leaves it inactive."""
-        from tribo_common.ros.lifecycle import CLEANUP, CONFIGURE, DEACTIVATE
-
         state = self.lifecycle.state()
         if state == "active":
             self.lifecycle.require(DEACTIVATE)
@@ -346,14 +338,10 @@ class RigBearingNode:
         self.lifecycle.require(CONFIGURE, 300.0, self.alive)
 
     def activate(self) -> None:
-        from tribo_common.ros.lifecycle import ACTIVATE
-
         self.lifecycle.require(ACTIVATE)
 
     def stop(self) -> Optional[int]:
         """Shutdown transition (the process ends), else SIGINT."""
-        from tribo_common.ros.lifecycle import SHUTDOWN
-
         if self.lifecycle is not None and self.alive():
             try:
                 self.lifecycle.change(SHUTDOWN, 10.0, self.alive)
@@ -380,8 +368,6 @@ def run_sessions(points, traj: Trajectory, work: Path, model: str,
     applied to this process's threads for that session only (the node, started before,
     does not inherit them).
     """
-    from tribo_common.ros import realtime as rt_options
-
     own = service is None
     node = None
     work.mkdir(parents=True, exist_ok=True)
@@ -390,8 +376,6 @@ def run_sessions(points, traj: Trajectory, work: Path, model: str,
             config_file = work / "rig_config.yaml"
             config_file.write_text(traj.config_text)
         if config_file is None:
-            from tribosim.config import DEFAULT_CONFIG
-
             config_file = Path(DEFAULT_CONFIG)
         node = RigBearingNode(Path(config_file), work, model)
         service, node_name = node.service, node.fqn
@@ -448,9 +432,7 @@ def node_options_text(params: dict) -> str:
     ...                    "introspection": "contents"})
     'SCHED_FIFO priority 50, CPUs [1], introspection contents'
     """
-    from tribo_common.ros.realtime import RealtimeOptions
-
-    rt = RealtimeOptions.from_mapping({k[len("realtime."):]: v for k, v in params.items()
+    rt = rt_options.RealtimeOptions.from_mapping({k[len("realtime."):]: v for k, v in params.items()
                                        if k.startswith("realtime.")})
     words = [rt.describe()] if rt.any else []
     if params.get("introspection", "off") != "off":
