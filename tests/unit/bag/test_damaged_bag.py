@@ -12,6 +12,7 @@ import json
 import os
 import re
 import shutil
+import struct
 
 import pytest
 from recorded_run import EVENT_TOPIC, N_STEPS, write_run
@@ -149,6 +150,27 @@ def test_a_verify_that_compared_nothing_is_not_a_pass(tmp_path, capsys, stand_in
     assert main(["bag", "verify", str(bag)]) == 1
     out = capsys.readouterr().out
     assert "FAIL: no exchange was compared" in out and "PASS" not in out
+
+
+def test_a_chunk_length_beyond_any_size_stops_the_reading_with_a_reason(run_bag, tmp_path):
+    """A length field inside a record damaged to 2^64 - 1 (a chunk's data length: the
+    flips of the test below can make one) is a corrupt record like any other: reading
+    stops there with the reason, never with an exception."""
+    bag_dir = shutil.copytree(run_bag, tmp_path / "damaged")
+    path = _mcap(bag_dir)
+    data = bytearray(path.read_bytes())
+    pos = 8                                          # after the magic
+    while data[pos] != 0x06:                         # the first chunk record
+        _, length = struct.unpack_from("<BQ", data, pos)
+        pos += 9 + length
+    body = pos + 9       # start, end time, uncompressed size (8 each), CRC, compression
+    (compression_length,) = struct.unpack_from("<I", data, body + 28)
+    struct.pack_into("<Q", data, body + 32 + compression_length, 2**64 - 1)
+    path.write_bytes(bytes(data))
+    bag = Bag(bag_dir)
+    assert list(bag.messages(decode=False)) == []    # the messages are in the chunks
+    assert not bag.status.complete and bag.status.bytes_valid == pos
+    assert f"record at byte {pos} (opcode 0x06) is corrupt: OverflowError" in bag.status.reason
 
 
 def test_flipped_bytes_anywhere_give_incomplete_or_the_same_messages(run_bag, tmp_path):

@@ -59,10 +59,11 @@ _RECORD_CLASSES = {
 
 #: What parsing a damaged record raises: mcap's own errors (CRC, bad record), a field
 #: that does not decode (ValueError, UnicodeDecodeError), a length beyond the record
-#: (struct.error, EOFError, IndexError), a compressed chunk that does not decompress
-#: (zstandard.ZstdError; lz4 raises RuntimeError).
+#: (struct.error, EOFError, IndexError) or beyond any size (OverflowError: a damaged
+#: 64-bit length), a compressed chunk that does not decompress (zstandard.ZstdError;
+#: lz4 raises RuntimeError).
 CORRUPT_RECORD_ERRORS = (McapError, ValueError, struct.error, EOFError, IndexError, KeyError,
-                         RuntimeError, zstandard.ZstdError)
+                         RuntimeError, OverflowError, zstandard.ZstdError)
 
 
 class BagReadError(ValueError):
