@@ -9,10 +9,10 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>tribo_interfaces</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>tribo_common</exec_depend>
-  <exec_depend>tribo_bearing_node</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-pydantic</exec_depend>

@@ -97,3 +97,33 @@ def test_preset_numbers_are_yaml_numbers():
         except ValueError:
             continue
         raise AssertionError(f"config/paper.yaml{path} = {value!r} loads as a string")
+
+
+#: ROS packages a Python module may import, by their import name (= package name).
+ROS_PACKAGES = {"rclpy", "rcl_interfaces", "std_msgs", "rosgraph_msgs", "diagnostic_msgs",
+                "lifecycle_msgs", "tribo_interfaces", "service_msgs", "builtin_interfaces",
+                "rosbag2_py", "launch", "launch_ros", "ament_index_python"}
+NODE_PACKAGES = ("tribo_bearing_node", "shaft_dynamics_node", "excitation_node")
+
+
+def _imported_packages(package: str) -> set[str]:
+    found = set()
+    for path in (ROOT / "src" / package / package).rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                found |= {a.name.split(".")[0] for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                found.add(node.module.split(".")[0])
+    return found
+
+
+@pytest.mark.parametrize("name", NODE_PACKAGES + ("tribo_common",))
+def test_package_xml_declares_what_the_package_imports(name):
+    """A node package's ``exec_depend`` lists every ROS package it imports and no other
+    node package (it depends on tribo_common and tribo_interfaces: the ROS-boundary
+    test checks the imports themselves)."""
+    root = ET.parse(ROOT / "src" / name / "package.xml").getroot()
+    declared = {e.text for e in root.findall("exec_depend")}
+    imported = _imported_packages(name)
+    assert imported & ROS_PACKAGES <= declared, sorted((imported & ROS_PACKAGES) - declared)
+    assert not declared & (set(NODE_PACKAGES) - {name}), sorted(declared & set(NODE_PACKAGES))

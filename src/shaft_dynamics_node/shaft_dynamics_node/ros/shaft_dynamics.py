@@ -42,12 +42,14 @@ from tribo_common.ros.startup import quiet_start
 quiet_start("shaft_dynamics")     # before the imports below: a Ctrl-C now is one line
 
 # ruff: noqa: E402  (the imports follow quiet_start on purpose)
+import signal
 import sys
 import time
 
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -55,12 +57,21 @@ from std_msgs.msg import String
 from tribo_interfaces.msg import BearingKinematics, RollerStatesStamped
 from tribo_interfaces.srv import ComputeBearingForces
 
-from tribo_common.ros.status import READY, RUNNING, StatusPublisher
+from rclpy.signals import SignalHandlerOptions
 
+from tribo_common.excitation.excitation_model import Excitation
 from tribo_common.fast_exit import console_entry
-from tribo_common.ros import RESULTS_LINE, STEP0_LINE
 from tribo_common.kernel_start import start_kernels
+from tribo_common.ros import RESULTS_LINE, STEP0_LINE
+from tribo_common.ros.executor import (NODE_ERRORS_TOPIC, describe_exception, node_errors_qos,
+                                       wants_help)
+from tribo_common.ros.params import sections_or_preset
+from tribo_common.ros.stamps import set_stamp
+from tribo_common.ros.startup import init_ros
+from tribo_common.ros.status import READY, RUNNING, StatusPublisher
+from tribo_common.simulation import SimulationParameters
 
+from ..communication_step_excitation import CommunicationStepExcitation
 from .providers import PeerError, PeerTimeout, RosBearingProvider, RosExcitationProvider
 from .run_graph import RECORDER_NODE, ForeignEndpoint, RunGraph
 
@@ -71,10 +82,9 @@ def local_driver(raw: dict, model: str | None):
     exchanges (K > 1), the configured excitation model (``tribo_common.excitation``). It
     builds no bearing model: the static initial state is solved with the served bearing
     and the contact rule takes that bearing's roller set (``ShaftDynamicsMaster.run``)."""
-    from tribo_common.excitation.excitation_model import Excitation
-
+    # the driver's numba kernels are imported here, at the kernel start: the node is in
+    # the graph, its status latched, before they load (start-up time)
     from ..cosim_driver import build_driver
-    from tribo_common.simulation import SimulationParameters
 
     run = SimulationParameters.from_config(raw, model=model)
     return build_driver(raw, model, excitation_model=Excitation.from_config(raw, speed=run.speed))
@@ -136,8 +146,6 @@ class ShaftDynamicsMaster(RunGraph, Node):
     def __init__(self, **kwargs):
         super().__init__("shaft_dynamics", automatically_declare_parameters_from_overrides=True,
                          **kwargs)
-        from tribo_common.ros.params import sections_or_preset
-
         self.raw = sections_or_preset(self, MASTER_SECTIONS)
         self.model = str(self._param("model", self.raw.get("simulation", {}).get("model",
                                                                                  "lubricated")))
@@ -195,8 +203,6 @@ class ShaftDynamicsMaster(RunGraph, Node):
     # -- failures and outcome ------------------------------------------------------------
     def _setup_failure_reports(self) -> None:
         """Peers' failure reports in, the run's outcome out (both latched)."""
-        from tribo_common.ros.executor import NODE_ERRORS_TOPIC, node_errors_qos
-
         self.peer_failure = None
         self.steps_done = 0
         self.n_steps = 0
@@ -227,8 +233,6 @@ class ShaftDynamicsMaster(RunGraph, Node):
         return text
 
     def publish_clock(self, t: float) -> None:
-        from tribo_common.ros.stamps import set_stamp
-
         msg = ClockMsg()
         set_stamp(msg.clock, t)
         self.clock_pub.publish(msg)
@@ -254,8 +258,6 @@ class ShaftDynamicsMaster(RunGraph, Node):
         every step, checked against the node's every K-th step (``.exchange``)."""
         if driver.exchange_every == 1:
             return excitation
-        from ..communication_step_excitation import CommunicationStepExcitation
-
         local = driver.configured_excitation()
         return CommunicationStepExcitation(excitation, local, driver.exchange_every, PeerError)
 
@@ -264,8 +266,6 @@ class ShaftDynamicsMaster(RunGraph, Node):
         """``roller_states`` of an exchange from the bearing's response message itself
         (its ``roller_table`` and ``contact_stress_table`` as received: the same values
         as ``driver.roller_message``, without converting them to arrays and back)."""
-        from tribo_common.ros.stamps import set_stamp
-
         msg = RollerStatesStamped()
         set_stamp(msg.header.stamp, driver.integrator.time_of(step))
         msg.header.frame_id = "shaft"
@@ -353,8 +353,6 @@ STOP_SIGNALS: list[int] = []
 
 
 def _raise_stop(signum, _frame):
-    import signal
-
     STOP_SIGNALS.append(signum)
     raise StopRequested(f"stopped by {signal.Signals(signum).name}")
 
@@ -374,10 +372,6 @@ def ending_of(exc: BaseException, stop_signals: list[int] | None = None) -> tupl
     >>> ending_of(RuntimeError("boom"), [])[1]
     1
     """
-    import signal
-
-    from tribo_common.ros.executor import describe_exception
-
     stop_signals = STOP_SIGNALS if stop_signals is None else stop_signals
     if isinstance(exc, ForeignEndpoint):
         return f"foreign endpoint: {exc}", EXIT_FOREIGN
@@ -395,16 +389,9 @@ def ending_of(exc: BaseException, stop_signals: list[int] | None = None) -> tupl
 
 
 def main(args=None):
-    import signal
-
-    from rclpy.signals import SignalHandlerOptions
-    from tribo_common.ros.executor import wants_help
-
     if wants_help(args):
         print(__doc__)
         return 0
-    from tribo_common.ros.startup import init_ros
-
     failed = init_ros("shaft_dynamics", args, signal_handler_options=SignalHandlerOptions.NO)
     if failed is not None:
         return failed
@@ -418,8 +405,6 @@ def main(args=None):
     # shuts down (rclpy has none: SignalHandlerOptions.NO)
     signal.signal(signal.SIGTERM, _raise_stop)
     signal.signal(signal.SIGINT, _raise_stop)
-    from rclpy.experimental import EventsExecutor
-
     executor = EventsExecutor()
     executor.add_node(node)
     rc = 0

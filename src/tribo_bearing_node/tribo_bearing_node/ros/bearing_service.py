@@ -76,8 +76,11 @@ quiet_start("bearing_service")    # before the imports below: a Ctrl-C now is on
 # ruff: noqa: E402  (the imports follow quiet_start on purpose)
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+from rclpy.logging import get_logger
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
@@ -86,13 +89,19 @@ from tribo_interfaces.srv import ComputeBearingForces
 
 from tribo_common.bearing_exchange import STATUS_BAD_INPUT, STATUS_ERROR
 from tribo_common.fast_exit import console_entry
+from tribo_common.kernel_start import start_kernels
 from tribo_common.ros import READY_LINE
 from tribo_common.ros.conversions import forces_to_msg, kinematics_from_msg
 from tribo_common.ros.executor import FailureReporter, describe_exception, run_node
 from tribo_common.ros.params import sections_from_node, sections_or_preset
+from tribo_common.ros import realtime
 from tribo_common.ros.status import (FINALIZED, INACTIVE, READY, UNCONFIGURED,
                                      StatusPublisher)
-from ..validity import MAX_ABS_DISPLACEMENT, MAX_ABS_VELOCITY, check_forces
+from tribo_common.validation import require_positive
+
+from ..parameters import BearingParameters
+from ..rig import DIAGNOSTICS_TOPIC, STATUS_NAME, RigMonitor, RigParameters
+from ..validity import MAX_ABS_DISPLACEMENT, MAX_ABS_VELOCITY, StateLimits, bounds_of, check_forces
 
 BEARING_SECTIONS = ("bearing", "solids", "lubricant", "film_solver")
 
@@ -190,13 +199,9 @@ class BearingService(LifecycleNode):
         self.node_status.publish(state)
 
     def _configure(self) -> None:
-        from tribo_common.ros import realtime
-        from tribo_common.validation import require_positive
-
+        # the bearing model's numba kernels are imported here, at configure: the node is
+        # in the graph and unconfigured on its latched status before they load (start-up)
         from ..bearing import BearingModel
-        from ..parameters import BearingParameters
-        from ..rig import RigMonitor, RigParameters
-        from ..validity import StateLimits, bounds_of
 
         p = {name: self.get_parameter(name).value for name in
              ("model", "service_name", "introspection", "max_abs_displacement",
@@ -238,11 +243,6 @@ class BearingService(LifecycleNode):
     def on_activate(self, state) -> TransitionCallbackReturn:
         """Serve; in rig mode publish the timing on /diagnostics."""
         if self.rig is not None:
-            from diagnostic_msgs.msg import DiagnosticArray
-            from rclpy.clock import Clock, ClockType
-
-            from ..rig import DIAGNOSTICS_TOPIC
-
             self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
             self._diagnostics = self.create_timer(
                 self.rig.params.diagnostics_period,
@@ -272,8 +272,6 @@ class BearingService(LifecycleNode):
     def on_shutdown(self, state) -> TransitionCallbackReturn:
         """From any state: stop serving, release everything: finalized. The process then
         ends (exit code 0) once the transition's answer is sent (0.2 s, steady clock)."""
-        from rclpy.clock import Clock, ClockType
-
         self.active = False
         self._stop_diagnostics()
         self._release()
@@ -289,8 +287,6 @@ class BearingService(LifecycleNode):
             self._diagnostics = None
 
     def _release(self) -> None:
-        from tribo_common.ros import realtime
-
         if self.service is not None:
             self.destroy_service(self.service)
             self.service = None
@@ -309,18 +305,12 @@ class BearingService(LifecycleNode):
         """Compile (or load from cache) every kernel a request can reach (both models,
         with and without roller states), under the machine's compile lock
         (:func:`tribo_common.numba_cache.compile_lock`), saying which it does."""
-        from tribo_common.kernel_start import start_kernels
-
-        from ..bearing import compile_kernels
+        from ..bearing import compile_kernels     # numba: at configure (see _configure)
 
         start_kernels("bearing_service", lambda: compile_kernels(params))
 
     # ------------------------------------------------------------- serving
     def publish_diagnostics(self) -> None:
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-
-        from ..rig import STATUS_NAME
-
         report = self.rig.report()
         status = DiagnosticStatus(level=bytes([report.level]), name=STATUS_NAME,
                                   message=report.message, hardware_id=self.get_fully_qualified_name(),
@@ -333,8 +323,6 @@ class BearingService(LifecycleNode):
         """The node's totals, logged after its context has shut down (SIGINT): through a
         logger of its own, not the node's, whose rosout publisher is gone by then
         (rcl would print "Failed to publish log message to rosout")."""
-        from rclpy.logging import get_logger
-
         log = get_logger(f"{self.get_name()}.exit")
         log.info(f"served {self.requests} requests ({self.bad_requests} rejected"
                  + (f", {self.inactive_requests} while not active" if self.inactive_requests
