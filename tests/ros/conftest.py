@@ -163,6 +163,18 @@ def python_peer(start_process):
     return _start
 
 
+#: s without a change of the graph after which the teardown of ``ros_node`` stops
+#: waiting for the stopped nodes to leave it (see :func:`ros_node`).
+GRAPH_QUIET = 1.0
+
+
+def _graph(node) -> tuple:
+    """The nodes, topics and services ``node`` sees."""
+    return (sorted(node.get_node_names_and_namespaces()),
+            sorted(n for n, _ in node.get_topic_names_and_types()),
+            sorted(n for n, _ in node.get_service_names_and_types()))
+
+
 def _ros_node(start_process):
     """The ``ros_node`` fixture's node and teardown (generator: yields the node)."""
     import rclpy
@@ -179,8 +191,14 @@ def _ros_node(start_process):
     start_process.stop_all()
     own = (node.get_name(), node.get_namespace())
     deadline = time.monotonic() + 5.0
+    seen, since = None, time.monotonic()
     while (any(n != own for n in node.get_node_names_and_namespaces())
            and time.monotonic() < deadline):
+        graph = _graph(node)
+        if graph != seen:
+            seen, since = graph, time.monotonic()
+        elif time.monotonic() - since >= GRAPH_QUIET:
+            break
         executor.spin_once(timeout_sec=0.05)
     executor.shutdown()
     node.destroy_node()
@@ -198,6 +216,15 @@ def ros_node(start_process):
     process spun forever (GIL held, so no timeout fired) in rmw_destroy_node ->
     DomainParticipant::set_listener against a receive thread's onReaderDiscovery
     waiting for the participant's mutex (eProsima/Fast-DDS#6513 describes the spin).
+
+    A node can stay in the graph after its process ended: the bearing service (a
+    lifecycle node) stays listed with its six lifecycle services and its
+    ``transition_event`` publisher after a clean stop (exit code 0), as its process
+    ends without finalising its rclpy context (tribo_common.fast_exit), and its peers
+    drop it only when the participant's lease runs out, 20 s later (measured). Its
+    process has ended (``stop_all``) and sends nothing more: once the graph has not
+    changed for :data:`GRAPH_QUIET` s, no discovery callback of it is in flight, and
+    the wait ends there instead of at the 5 s.
     """
     yield from _ros_node(start_process)
 
