@@ -147,13 +147,16 @@ def test_info_on_a_bag_whose_recorder_was_killed_mid_stream(tmp_path, start_proc
     """SIGKILL while the run still publishes: ``bag info`` reads the bag up to its last
     complete chunk -- exactly the messages mcap's own stream reader yields before the
     cut, a gap-free prefix of the run that ends before the run did."""
-    steps, kill_after, ns = 4000, 1500, "/midkill"
+    steps, kill_after, went_on, ns = 4000, 1500, 2000, "/midkill"
     bag_dir, rec, run = start_recording(tmp_path, start_process, python_peer, ns, steps,
                                         recorder_args=["--chunk-size", "8192"])
     run.wait_for(f"STEP {kill_after}", timeout=120)
     os.killpg(rec.proc.pid, signal.SIGKILL)          # mid-stream: the run goes on
     rec.proc.wait(timeout=10)
-    run.wait_for(f"DONE {steps}", timeout=120)
+    # ...for 500 steps more at least: then it is stopped (the rest of its 4000 steps
+    # would add nothing to what the bag holds)
+    run.wait_for(f"STEP {went_on}", timeout=120)
+    run.stop()
     assert not (bag_dir / "metadata.yaml").exists()
     mcaps = list(bag_dir.glob("*.mcap"))
     assert len(mcaps) == 1
@@ -169,7 +172,7 @@ def test_info_on_a_bag_whose_recorder_was_killed_mid_stream(tmp_path, start_proc
     # chunks were written while the stream ran (8 KiB: about a dozen steps each), not
     # only at the end: most of what preceded the kill is there, none of what followed
     kin = counts[f"{ns}/bearing_kinematics"]
-    assert kill_after // 4 < kin < steps
+    assert kill_after // 4 < kin < went_on
     csv_file = tmp_path / "k.csv"
     assert tribosim("export", str(bag_dir), "--topic", f"{ns}/bearing_kinematics",
                     "--fields", "step", "--csv", str(csv_file)).returncode == 3

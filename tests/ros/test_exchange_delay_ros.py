@@ -3,7 +3,9 @@ requests outstanding and applies the answer of the exchange d exchanges earlier;
 ROS run equals the in-process run bit for bit for d = 1 and 2 with K = 1 and 10, and
 the bag holds every request, the last d (answered, never applied) included.
 
-The four runs start at once in the suite's ROS_DOMAIN_ID (one module fixture)."""
+The four runs start at once in the suite's ROS_DOMAIN_ID (one module fixture); the
+bag is read for d = 2 only, so the d = 1 runs are not recorded (``--no-record``: one
+process less each)."""
 from __future__ import annotations
 
 import pytest
@@ -17,13 +19,16 @@ pytestmark = pytest.mark.ros
 
 N_STEPS = 300
 CASES = [(1, 1), (2, 1), (1, 10), (2, 10)]          # (d, K)
+RECORDED = [(2, 1), (2, 10)]                        # the bag test's cases
 
 
 @pytest.fixture(scope="module")
 def delayed_runs(tmp_path_factory):
     work = tmp_path_factory.mktemp("delayed")
     runs = {f"d{d}_k{k}": {"duration": N_STEPS * shared_runs.TIME_STEP, "exchange_every": k,
-                           "args": ["--exchange-delay", str(d)]} for d, k in CASES}
+                           "args": ["--exchange-delay", str(d),
+                                    *([] if (d, k) in RECORDED else ["--no-record"])]}
+            for d, k in CASES}
     return shared_runs.launch_runs(work, runs, timeout=600)
 
 
@@ -40,7 +45,7 @@ def test_ros_run_equals_in_process_run_bit_for_bit(delayed_runs, delay, every):
     assert ros.metadata["exchanges"] == sim.driver.exchange.exchanges == N_STEPS // every
 
 
-@pytest.mark.parametrize("delay,every", [(2, 1), (2, 10)], ids=lambda v: str(v))
+@pytest.mark.parametrize("delay,every", RECORDED, ids=lambda v: str(v))
 def test_the_bag_holds_every_request_and_its_answer(delayed_runs, delay, every):
     """One kinematics message, request and response per exchange (step 0's initial one
     and the last d, answered after the last step, included)."""

@@ -90,12 +90,16 @@ def test_callback_exception_becomes_error_status_and_report(monkeypatch):
         rclpy.shutdown(context=ctx)
 
 
-@pytest.fixture
-def bearing_service(start_process, tmp_path):
-    _, params = write_run_files(load_config(), tmp_path)
-    proc = start_process([executable("bearing_service"), "--ros-args", "--params-file",
-                          str(params), "-p", "service_name:=/queue_test"])
-    proc.wait_ready(status_topic("", "bearing_service"), timeout=120)
+@pytest.fixture(scope="module")
+def bearing_service(module_start_process, tmp_path_factory):
+    """One bearing service on the preset for the module's tests that only send it
+    requests (it keeps no state between requests), named ``queue_bearing``: its
+    latched status is not the one of a ``bearing_service`` another test starts."""
+    _, params = write_run_files(load_config(), tmp_path_factory.mktemp("queue_bearing"))
+    proc = module_start_process([executable("bearing_service"), "--ros-args", "--params-file",
+                                 str(params), "-p", "service_name:=/queue_test",
+                                 "-r", "__node:=queue_bearing"])
+    proc.wait_ready(status_topic("", "queue_bearing"), timeout=120)
     return proc
 
 
@@ -238,14 +242,17 @@ def test_a_recorder_left_waiting_is_explained(start_process, tmp_path):
                                 "-p", "expected_subscribers:=2"])
     bearing.wait_ready(status_topic(ns, "bearing_service"))
     excitation.wait_ready(status_topic(ns, "excitation"))
-    # the other peers are up, so the master's 15 s go to the recorder's readiness alone
+    # the other peers are up and ready before the master starts, so of its start-up
+    # time-out (counted from its kernels loaded) discovering them takes a fraction of a
+    # second (0.0-0.1 s measured) and the rest goes to the recorder's readiness, which
+    # never comes: 5 s say the same as a longer wait would
     master = start_process([executable("shaft_dynamics"), *ros, "-p", "wait_for_recorder:=true",
-                            "-p", "startup_timeout:=15.0"])
+                            "-p", "startup_timeout:=5.0"])
     master.proc.wait(timeout=120)
     err = "\n".join(master.stderr_lines[-20:])
     topic = f"{ns}/compute_bearing_forces/_service_event"
     assert master.proc.returncode == EXIT_PEER_TIMEOUT, err
-    assert "the recorder's ready status not discovered within 15.0 s" in err, err
+    assert "the recorder's ready status not discovered within 5.0 s" in err, err
     assert f"no publisher on {topic}" in err and "introspection" in err, err
     # the recorder's log says what it waits for, as progress (INFO), not as a warning
     waits = [ln for ln in recorder.stderr_lines if "waiting for a publisher on " in ln]
