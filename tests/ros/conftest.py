@@ -257,9 +257,9 @@ def lockstep_run(tmp_path_factory):
     """``tribosim run --transport ros --duration 0.002 --exchange-every 1``: the preset
     (lubricated, 12,500 rpm, per-roller states every 10 steps) in lockstep, 400 steps,
     recorded to bags/lockstep (test_cosim_ros.py, test_bag_tools.py)."""
-    work = tmp_path_factory.mktemp("lockstep")
-    run = shared_runs.launch_runs(
-        work, {"lockstep": {"duration": 0.002, "exchange_every": 1}}, timeout=600)["lockstep"]
+    run = shared_runs.launch_once(
+        tmp_path_factory, "lockstep", {"lockstep": {"duration": 0.002, "exchange_every": 1}},
+        timeout=600)["lockstep"]
     assert run.returncode == 0, run.output[-3000:]
     return run
 
@@ -270,11 +270,10 @@ def model_pair_runs(tmp_path_factory):
     ``lubricated`` at 12,500 rpm with ``--roller-topic``, both K = 10, 400 steps, the
     preset with per-roller states every 50 steps (test_run_lifetime.py,
     test_exchange_ros.py). The launchers' exit codes are asserted by the tests."""
-    work = tmp_path_factory.mktemp("model_pair")
-    config = shared_runs.write_config(work, roller_decimation=50)
     common = {"duration": 0.002, "exchange_every": 10}
-    return shared_runs.launch_runs(
-        work, {"dry": {"model": "dry", "speed_rpm": 6000, **common},
-               "lubricated": {"model": "lubricated", "speed_rpm": 12500, "roller_topic": True,
-                              **common}},
-        config_file=config, timeout=300)
+    return shared_runs.launch_once(
+        tmp_path_factory, "model_pair",
+        {"dry": {"model": "dry", "speed_rpm": 6000, **common},
+         "lubricated": {"model": "lubricated", "speed_rpm": 12500, "roller_topic": True,
+                        **common}},
+        simulation={"roller_decimation": 50}, timeout=300)

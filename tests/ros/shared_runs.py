@@ -16,9 +16,15 @@ needs such a run asserts on its files:
 
 Every run has ended (launcher and nodes) when its fixture returns: no process outlives
 it, and the suite's domain and localhost discovery (tests/conftest.py) are inherited.
+Under pytest-xdist (pytest.ini) each session fixture is still made once for the whole
+suite (:func:`launch_once`): the first worker that needs it launches the runs, in its
+own domain, into a folder all workers share; a worker that needs it meanwhile waits
+for them and reads the same files.
 """
 from __future__ import annotations
 
+import fcntl
+import json
 import os
 import signal
 import subprocess
@@ -125,11 +131,55 @@ def launch_runs(work: Path, runs: dict[str, dict], config_file: Path | None = No
             if p.poll() is None:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
-    return {name: SharedRun(
+    return {name: _shared_run(work, name, o, config_file, procs[name].returncode, outs[name])
+            for name, o in runs.items()}
+
+
+def _shared_run(work: Path, name: str, o: dict, config_file: Path | None, returncode: int,
+                output: str) -> SharedRun:
+    return SharedRun(
         cli_config(config_file, speed_rpm=o.get("speed_rpm"), model=o.get("model"),
                    duration=o.get("duration"), exchange_every=o.get("exchange_every")),
         work, work / "out" / name, work / "bags" / name, bool(o.get("roller_topic")),
-        procs[name].returncode, outs[name]) for name, o in runs.items()}
+        returncode, output)
+
+
+def launch_once(tmp_path_factory, key: str, runs: dict[str, dict],
+                simulation: dict | None = None, timeout: float = 300.0) -> dict[str, SharedRun]:
+    """:func:`launch_runs` of ``runs`` (with a --config of the preset with the
+    ``simulation`` fields replaced, :func:`write_config`, if given) once per test
+    session, also when pytest-xdist splits the session between worker processes.
+
+    In ``<base temp>/shared_<key>`` (base temp: the one of the session, or under xdist
+    the folder of the run that holds every worker's own), under an ``flock`` on
+    ``shared_<key>.lock``: the first caller launches the runs and writes what they gave
+    (exit code, output) to ``runs.json``; a later caller, in the same or another
+    worker, waits for the lock and reads it. A launch that failed (a run that did not
+    finish in ``timeout`` s) fails every caller with its message."""
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent
+    work = root / f"shared_{key}"
+    manifest = work / "runs.json"
+    with open(root / f"shared_{key}.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)        # released when the file is closed
+        if not manifest.is_file():
+            work.mkdir()
+            config_file = write_config(work, **simulation) if simulation else None
+            try:
+                done = launch_runs(work, runs, config_file, timeout)
+                record = {"config_file": config_file and str(config_file),
+                          "runs": {n: {"options": runs[n], "returncode": r.returncode,
+                                       "output": r.output} for n, r in done.items()}}
+            except AssertionError as exc:
+                record = {"error": str(exc)}
+            manifest.write_text(json.dumps(record))
+    record = json.loads(manifest.read_text())
+    if "error" in record:
+        raise AssertionError(record["error"])
+    config_file = record["config_file"] and Path(record["config_file"])
+    return {n: _shared_run(work, n, r["options"], config_file, r["returncode"], r["output"])
+            for n, r in record["runs"].items()}
 
 
 def write_config(work: Path, **simulation) -> Path:
