@@ -73,7 +73,8 @@ def _stopped(proc) -> tuple[int, list[str]]:
     ("excitation", "rclpy"),
     ("shaft_dynamics", "rclpy"),
     ("shaft_dynamics", "tribo_common.ros.params"),     # building the master, after rclpy.init
-    ("bearing_service", "tribo_common.kernel_start"),  # its kernel warm-up (autostart)
+    # the model and its kernels, imported at configure (autostart: in start-up)
+    ("bearing_service", "tribo_bearing_node.bearing"),
 ])
 def test_a_signal_during_start_up_is_one_line(start_process, hold_env, node, module):
     proc = start_process([executable(node)], env=hold_env(module))
@@ -84,15 +85,16 @@ def test_a_signal_during_start_up_is_one_line(start_process, hold_env, node, mod
 
 
 def test_a_signal_during_a_driven_configure_is_one_line(start_process, hold_env, ros_node):
-    """The launcher's way: the node starts unconfigured, the kernel warm-up runs inside
-    the configure transition (a service callback), and Ctrl-C arrives there."""
+    """The launcher's way: the node starts unconfigured, the model and its kernels are
+    imported and warmed up inside the configure transition (a service callback), and
+    Ctrl-C arrives there."""
     from lifecycle_msgs.srv import ChangeState
 
     from tribo_common.ros.lifecycle import LifecycleClient
 
     proc = start_process([executable("bearing_service"), "--ros-args", "-p", "autostart:=false",
                           "-r", "__node:=held_bearing", "-r", "__ns:=/held"],
-                         env=hold_env("tribo_common.kernel_start"))
+                         env=hold_env("tribo_bearing_node.bearing"))
     spin_once = lambda t: ros_node.executor_for_test.spin_once(timeout_sec=t)  # noqa: E731
     client = LifecycleClient(ros_node, "/held/held_bearing", spin_once)
     assert client.wait_for_services(120.0, alive=lambda: proc.proc.poll() is None)
