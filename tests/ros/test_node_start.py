@@ -72,7 +72,6 @@ def _stopped(proc) -> tuple[int, list[str]]:
     ("bearing_service", "rclpy"),                      # the import before anything
     ("excitation", "rclpy"),
     ("shaft_dynamics", "rclpy"),
-    ("shaft_dynamics", "tribo_common.ros.params"),     # building the master, after rclpy.init
     # the model and its kernels, imported at configure (autostart: in start-up)
     ("bearing_service", "tribo_bearing_node.bearing"),
 ])
@@ -82,6 +81,18 @@ def test_a_signal_during_start_up_is_one_line(start_process, hold_env, node, mod
     code, lines = _stopped(proc)
     assert code == 128 + signal.SIGINT, lines
     assert lines == [f"{node}: stopped during start-up (SIGINT)"], lines
+
+
+def test_a_signal_while_the_master_loads_its_kernels_is_its_runs_stop(start_process, hold_env):
+    """The master's driver and kernels are imported at its kernel start, once the node
+    is built and its own stop handlers are on: the stop is the run's (one line, the
+    outcome stated, exit code 130)."""
+    proc = start_process([executable("shaft_dynamics")],
+                         env=hold_env("shaft_dynamics_node.cosim_driver"))
+    _wait_held(proc)
+    code, lines = _stopped(proc)
+    assert code == 128 + signal.SIGINT, lines
+    assert lines == ["shaft_dynamics: ERROR: stopped by SIGINT"], lines
 
 
 def test_a_signal_during_a_driven_configure_is_one_line(start_process, hold_env, ros_node):

@@ -382,7 +382,7 @@ class Recorder:
             while self.stop_reason is None and self.node.context.ok():
                 # spin_once from the owning thread (the pattern that works with the
                 # EventsExecutor here, docs/design/ros_protocol.md 14.9); housekeeping every POLL_PERIOD
-                executor.spin_once(timeout_sec=0.02)
+                self._spin_once(executor)
                 now = time.monotonic()
                 if now >= next_poll:
                     self.poll_graph()
@@ -395,12 +395,29 @@ class Recorder:
                 now = time.monotonic()
                 if now - self.last_message > self.drain or now - t_stop > self.DRAIN_MAX:
                     break
-                executor.spin_once(timeout_sec=0.02)
+                self._spin_once(executor)
         finally:
             executor.remove_node(self.node)
             executor.shutdown()
 
     _force = False
+
+    #: Events dropped because their subscription had been replaced (``_spin_once``).
+    stale_events = 0
+
+    def _spin_once(self, executor) -> None:
+        """One ``spin_once``; an event still queued for a subscription this recorder has
+        replaced (``_subscribe``, to match a publisher's QoS) is dropped: rclpy raises
+        InvalidHandle for it ("cannot use Destroyable because destruction was requested",
+        ros2/rclpy#1142), and the replacement subscription receives the topic from then
+        on. Only replaced subscriptions are destroyed while recording, so nothing else
+        raises it."""
+        from rclpy._rclpy_pybind11 import InvalidHandle   # rclpy: this module runs without ROS too
+
+        try:
+            executor.spin_once(timeout_sec=0.02)
+        except InvalidHandle:
+            self.stale_events += 1
 
     def close(self) -> dict:
         """Close the bag (summary, footer, metadata.yaml) and the node."""
