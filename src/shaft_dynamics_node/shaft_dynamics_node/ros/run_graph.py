@@ -15,6 +15,7 @@ import time
 from rclpy.node import NodeNameNonExistentError
 
 from tribo_common.kernel_start import say
+from tribo_common.ros import FOLLOWER_NODE_PREFIX
 
 from .providers import (ROLLER_SET_PARAMETER, PeerError, PeerTimeout, RosExcitationProvider,
                         served_roller_set, spin_until)
@@ -38,7 +39,7 @@ class RunGraph:
     """Start-up waits, foreign-endpoint checks and the served roller set (module notes).
 
     Uses of the master: ``service_name``, ``client``, ``clock_pub``, ``kin_pub``,
-    ``roller_pub``/``roller_topic``, ``peers_ready``, ``peer_failure``,
+    ``outcome_pub``, ``roller_pub``/``roller_topic``, ``peers_ready``, ``peer_failure``,
     ``wait_for_recorder``, ``startup_timeout``, ``timeout`` and ``_param``.
     """
 
@@ -135,7 +136,30 @@ class RunGraph:
                 detail = self._recorder_wait_detail() if what == RECORDER_WAIT else ""
                 raise PeerTimeout(f"start-up: {what} not discovered within "
                                   f"{self.startup_timeout} s{detail}")
+        self._wait_for_followers(executor)
         self.check_foreign_endpoints()
+
+    def _wait_for_followers(self, executor) -> None:
+        """With a peer on another host (not among this master's local servers), wait up
+        to ``timeout`` s for the outcome subscription of that host's launcher
+        (``FOLLOWER_NODE_PREFIX``): it learns the run's end only from the latched outcome,
+        which a run shorter than its discovery would otherwise end before it matched (the
+        master gone, the follower waited out its time-outs). A peer started by hand (a
+        rig) has no follower: then the wait ends after ``timeout`` s."""
+        remote = [n for n in (str(self._param("bearing_node", "bearing_service")),
+                              str(self._param("excitation_node", "excitation")))
+                  if n not in self.peers_ready]
+        if not remote:
+            return
+        topic = self.outcome_pub.topic_name
+
+        def followed() -> bool:
+            return any(i.node_name.startswith(FOLLOWER_NODE_PREFIX)
+                       for i in self.get_subscriptions_info_by_topic(topic))
+        if not followed():
+            say("waiting", f"for the launcher of {', '.join(remote)} on {topic} "
+                           f"(at most {self.timeout:g} s)")
+            spin_until(executor, followed, self.timeout)
 
     def _recorder_wait_detail(self) -> str:
         """Why the recorder may not be ready, for the start-up time-out's message.

@@ -11,3 +11,9 @@ Everything under a ``ros/`` subpackage may import ROS; nothing outside may
 STEP0_LINE = "STEP0"
 READY_LINE = "READY"
 RESULTS_LINE = "RESULTS"
+
+#: Name prefix of the node by which a launcher on another host follows a run's remote
+#: master (``tribosim.launcher.ros.remote``: ``<prefix><pid>``, subscribed to the run's
+#: latched outcome); the master waits for it at start-up when a peer is remote
+#: (``shaft_dynamics_node.ros.run_graph``), so a short run's outcome reaches it.
+FOLLOWER_NODE_PREFIX = "launcher_"

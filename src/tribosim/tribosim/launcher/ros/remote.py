@@ -16,6 +16,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
+from tribo_common.ros import FOLLOWER_NODE_PREFIX
+
 from ..processes import EXIT_NODE_EXITED, NodeProcess, exit_text
 
 
@@ -33,7 +35,7 @@ class RemoteMasterFollower:
         self.namespace = namespace
         self.context = Context()
         rclpy.init(context=self.context, args=["--ros-args", "-r", f"__ns:={namespace}"])
-        self.node = rclpy.create_node(f"launcher_{os.getpid()}", context=self.context)
+        self.node = rclpy.create_node(f"{FOLLOWER_NODE_PREFIX}{os.getpid()}", context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.outcome: list[str] = []
