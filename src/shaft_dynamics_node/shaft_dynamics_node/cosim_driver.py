@@ -217,9 +217,9 @@ class CoSimDriver:
         takes the roller geometry from ``roller_set`` (``tribo_common.roller_set``;
         default: the serving bearing's, :attr:`roller_set`)."""
         rp = self.run_params
-        if roller_set is None and rp.exchange_contact_rule:
+        if roller_set is None:
             roller_set = self.roller_set
-            if roller_set is None:
+            if roller_set is None and rp.exchange_contact_rule:
                 raise ValueError("simulation.exchange_contact_rule = true: the serving "
                                  "bearing's roller set is unknown (no local bearing model, "
                                  "and none given: a bearing node states it in its "

@@ -85,9 +85,7 @@ def run_fused(driver: CoSimDriver, bearing=None, excitation=None, progress: bool
     """
     t0 = _time.perf_counter()
     bm = bearing or driver.local_bearing_model()
-    if driver.integ_params.tracked_roller >= bm.roller_count:
-        raise ValueError(f"integrator.tracked_roller = {driver.integ_params.tracked_roller}: "
-                         f"expected 0..{bm.roller_count - 1} (rollers per bearing)")
+    driver.use_roller_set(bm.roller_set)     # the run's bearing; checks integrator.tracked_roller
     if excitation is None:
         excitation = driver.configured_excitation()
     integ = driver.integrator
@@ -95,7 +93,7 @@ def run_fused(driver: CoSimDriver, bearing=None, excitation=None, progress: bool
     ser = excitation.evaluate(steps * driver.time_step, steps)
     exc = np.ascontiguousarray(np.column_stack([ser.force_y, ser.force_z, ser.torque_x]))
     t1 = _time.perf_counter()
-    driver.exchange = driver.exchange_state(bm.roller_set)
+    driver.exchange = driver.exchange_state()
     forces0 = driver.initialize(bm, excitation, bm, mean_exc)
     loop = FusedLoop(driver, bm, exc, exchange=True, forces0=forces0)
     t2 = _time.perf_counter()

@@ -9,16 +9,21 @@ from typing import Any, Sequence
 import numpy as np
 
 
+def _shown(x, text) -> str:
+    """``text(x)``, or "-" for a figure that is missing (None) or not measured (NaN)."""
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else text(x)
+
+
 def _ms(x) -> str:
-    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x * 1e3:.3f}"
+    return _shown(x, lambda v: f"{v * 1e3:.3f}")
 
 
 def _us(x) -> str:
-    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x * 1e6:.0f}"
+    return _shown(x, lambda v: f"{v * 1e6:.0f}")
 
 
 def _pct(x) -> str:
-    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:.3g} %"
+    return _shown(x, lambda v: f"{100 * v:.3g} %")
 
 
 def node_service_time(timing: dict) -> tuple[float, float, float]:
